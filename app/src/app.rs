@@ -357,23 +357,45 @@ impl StudioApp {
         }
     }
 
-    /// Replace the route by `n` cruise legs zig-zagging over the map (benchmark).
+    /// Replace the route by an `n`-segment survey flight over the 1° × 1° tile that holds the
+    /// scene's origin (benchmark: the whole route lies on the full-resolution terrain): a climb
+    /// to 9,500 ft MSL (clear of the tile's highest ground, Frazier Mountain at 8,013 ft, by
+    /// more than the 500 ft minimum), then `n − 1` cruise legs in lawn-mower rows 0.8° long.
     fn make_bench_route(&mut self, n: usize) {
+        use voltwake_sim::scenario::Segment;
         let s = &self.doc.scene;
-        let (lat0, lon0) = (s.origin.lat_deg, s.origin.lon_deg);
+        let (lat_s, lon_w) = (s.origin.lat_deg.floor(), s.origin.lon_deg.floor());
         let mut scene = s.clone();
         scene.waypoints.clear();
         scene.route = None;
-        for i in 0..n {
-            let t = i as f64 / n.max(1) as f64;
-            let lat = lat0 - 0.35 * t;
-            let lon = lon0 + if i % 2 == 0 { -0.08 } else { 0.08 } + 0.1 * (t * 12.0).sin();
+        let legs = n.saturating_sub(1).max(1);
+        let rows = legs.div_ceil(2);
+        for i in 0..legs {
+            let row = i / 2;
+            let lat = lat_s + 0.95 - 0.9 * row as f64 / rows as f64;
+            // Each row is flown west to east or back: 2 waypoints per row.
+            let east = (i % 2 == 0) == (row % 2 == 0);
+            let lon = lon_w + if east { 0.1 } else { 0.9 };
             let _ = Command::AddWaypoint {
                 lat_deg: lat,
                 lon_deg: lon,
             }
             .apply(&mut scene);
         }
+        let first = scene.waypoints.first().map(|w| w.name.clone());
+        let _ = Command::InsertSegment {
+            index: 0,
+            segment: Segment::Climb {
+                airspeed_kias: 75.0,
+                to_alt_ft: 9500.0,
+                climb_rate_fpm: None,
+                flight_path_deg: None,
+                power: Some(voltwake_sim::scenario::PowerSetting::MaxContinuous),
+                to: first,
+                heading_deg: None,
+            },
+        }
+        .apply(&mut scene);
         self.doc = Document::new(scene, self.doc.path.clone());
         self.map.fit_pending = true;
     }
@@ -965,8 +987,15 @@ impl StudioApp {
         match self.bottom_tab {
             BottomTab::Profile => {
                 let frame = frame_of(&self.doc.scene);
+                let airports: Vec<(f64, f64)> = self
+                    .doc
+                    .scene
+                    .airports
+                    .iter()
+                    .map(|a| frame.en_from_latlon(a.lat_deg, a.lon_deg))
+                    .collect();
                 self.profile
-                    .update(self.doc.version(), &self.plan, &frame, &self.terrain);
+                    .update(self.doc.version(), &self.plan, &frame, &self.terrain, &airports);
                 if let Some(seg) = self.profile.ui(ui, None) {
                     self.selection = Selection::Segment(seg);
                 }
@@ -1155,19 +1184,31 @@ impl StudioApp {
             }
         }
 
-        egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
-        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
-        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        // The panels are not filled: the window is cleared to their colour (`clear_color`), so
+        // each pixel is drawn once less (what decides frame time on a software renderer).
+        let panel = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
+        egui::Panel::top("menu")
+            .frame(panel)
+            .show(ui, |ui| self.menu_bar(ui));
+        egui::Panel::top("toolbar")
+            .frame(panel)
+            .show(ui, |ui| self.toolbar(ui));
+        egui::Panel::bottom("status")
+            .frame(panel)
+            .show(ui, |ui| self.status_bar(ui));
         egui::Panel::bottom("bottom")
+            .frame(panel)
             .resizable(true)
             .default_size(250.0)
             .show(ui, |ui| self.bottom_panel(ui));
         let mut cmds = Vec::new();
         egui::Panel::left("scene")
+            .frame(panel)
             .resizable(true)
             .default_size(330.0)
             .show(ui, |ui| cmds.extend(self.scene_panel(ui)));
         egui::Panel::right("inspector")
+            .frame(panel)
             .resizable(true)
             .default_size(340.0)
             .show(ui, |ui| cmds.extend(self.inspector(ui)));
@@ -1234,7 +1275,7 @@ impl StudioApp {
             }
         }
         if let Some(b) = &mut self.bench
-            && b.end_frame(t0.elapsed().as_secs_f64())
+            && b.end_frame(t0.elapsed().as_secs_f64(), &ctx)
         {
             self.allow_close = true;
             self.quit_requested = true;
@@ -1252,8 +1293,16 @@ pub fn segment_index_of_field(field: &str) -> Option<usize> {
 }
 
 impl eframe::App for StudioApp {
-    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
+        if let Some(b) = &mut self.bench {
+            b.note_cpu(frame.info().cpu_usage);
+        }
         self.frame(ui);
+    }
+
+    /// The panels' colour: panels draw no fill of their own (see `frame`).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {

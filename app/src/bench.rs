@@ -1,7 +1,73 @@
 //! `--bench-frames N`: pan the map continuously for N frames once the terrain is loaded and
-//! print frame statistics (not a test; numbers go to BENCHMARKS.md).
+//! print frame statistics (not a test; numbers go to BENCHMARKS.md), with what the last frame
+//! asked the renderer to draw: triangles and pixels (a software renderer's cost).
 
+use egui::epaint::{ClippedPrimitive, Primitive};
+use egui::{Pos2, Rect};
 use std::time::Instant;
+
+/// What one frame's meshes cost to rasterise.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PaintStats {
+    pub meshes: usize,
+    pub triangles: usize,
+    /// Pixels covered, summed over all triangles (each clipped to its clip rectangle).
+    pub pixels: f64,
+}
+
+/// Area of a triangle clipped to `clip` (Sutherland–Hodgman against the four edges).
+pub fn clipped_triangle_area(tri: [Pos2; 3], clip: Rect) -> f64 {
+    let mut poly: Vec<Pos2> = tri.to_vec();
+    let edges: [(fn(Pos2, Rect) -> f32, f32); 4] = [
+        (|p, r| p.x - r.min.x, 0.0),
+        (|p, r| r.max.x - p.x, 0.0),
+        (|p, r| p.y - r.min.y, 0.0),
+        (|p, r| r.max.y - p.y, 0.0),
+    ];
+    for (inside, _) in edges {
+        if poly.is_empty() {
+            break;
+        }
+        let mut out = Vec::with_capacity(poly.len() + 2);
+        for i in 0..poly.len() {
+            let a = poly[i];
+            let b = poly[(i + 1) % poly.len()];
+            let (da, db) = (inside(a, clip), inside(b, clip));
+            if da >= 0.0 {
+                out.push(a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                let t = da / (da - db);
+                out.push(a + (b - a) * t);
+            }
+        }
+        poly = out;
+    }
+    let mut twice = 0.0f64;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        twice += a.x as f64 * b.y as f64 - b.x as f64 * a.y as f64;
+    }
+    twice.abs() / 2.0
+}
+
+/// Triangles and pixels of tessellated primitives (positions in points, scaled to pixels).
+pub fn paint_stats(prims: &[ClippedPrimitive], pixels_per_point: f32) -> PaintStats {
+    let mut s = PaintStats::default();
+    let k = (pixels_per_point as f64).powi(2);
+    for p in prims {
+        let Primitive::Mesh(m) = &p.primitive else {
+            continue;
+        };
+        s.meshes += 1;
+        s.triangles += m.indices.len() / 3;
+        for t in m.indices.chunks_exact(3) {
+            let v = |i: u32| m.vertices[i as usize].pos;
+            s.pixels += clipped_triangle_area([v(t[0]), v(t[1]), v(t[2])], p.clip_rect) * k;
+        }
+    }
+    s
+}
 
 pub struct Bench {
     pub frames: u32,
@@ -11,7 +77,13 @@ pub struct Bench {
     last_frame: Option<Instant>,
     intervals_ms: Vec<f64>,
     ui_ms: Vec<f64>,
+    /// eframe's CPU time of the previous frame (UI, tessellation, handing the meshes to GL;
+    /// not the swap, where a software renderer finishes rasterising).
+    cpu_ms: Vec<f64>,
     pub done: bool,
+    /// Of all layers of the last frame (panels, map, popups), with the window's size in
+    /// pixels.
+    pub last_paint: Option<(PaintStats, f64)>,
 }
 
 impl Bench {
@@ -24,7 +96,9 @@ impl Bench {
             last_frame: None,
             intervals_ms: Vec::new(),
             ui_ms: Vec::new(),
+            cpu_ms: Vec::new(),
             done: false,
+            last_paint: None,
         }
     }
 
@@ -48,11 +122,51 @@ impl Bench {
         Some(egui::vec2((k * 0.05).cos() * 6.0, (k * 0.05).sin() * 6.0))
     }
 
+    /// eframe's CPU time of the previous frame, as it reports it at the start of this one.
+    pub fn note_cpu(&mut self, cpu_s: Option<f32>) {
+        if let (Some(s), Some(_), false) = (cpu_s, self.last_frame, self.done) {
+            self.cpu_ms.push(s as f64 * 1e3);
+        }
+    }
+
     /// End of a frame's UI code, with its duration.
-    pub fn end_frame(&mut self, ui_s: f64) -> bool {
+    pub fn end_frame(&mut self, ui_s: f64, ctx: &egui::Context) -> bool {
         if self.ready_s.is_some() && !self.done {
             self.ui_ms.push(ui_s * 1e3);
             if self.intervals_ms.len() as u32 >= self.frames {
+                // After the timed frames: tessellating here again would have cost frame time.
+                let mut layers: Vec<egui::LayerId> = ctx
+                    .memory(|m| m.areas().visible_layer_ids())
+                    .into_iter()
+                    .collect();
+                if !layers.contains(&egui::LayerId::background()) {
+                    layers.push(egui::LayerId::background());
+                }
+                if std::env::var("VOLTWAKE_BENCH_MESHES").is_ok() {
+                    for id in &layers {
+                        let n = ctx.graphics(|g| g.get(*id).map(|l| l.all_entries().count()));
+                        eprintln!("layer {id:?}: {n:?} shapes");
+                    }
+                }
+                let shapes = ctx.graphics(|g| {
+                    layers
+                        .iter()
+                        .filter_map(|id| g.get(*id))
+                        .flat_map(|l| l.all_entries().cloned())
+                        .collect::<Vec<_>>()
+                });
+                let ppp = ctx.pixels_per_point();
+                let prims = ctx.tessellate(shapes, ppp);
+                let window_px = (ctx.content_rect().area() * ppp * ppp) as f64;
+                self.last_paint = Some((paint_stats(&prims, ppp), window_px));
+                if std::env::var("VOLTWAKE_BENCH_MESHES").is_ok() {
+                    for p in &prims {
+                        if let Primitive::Mesh(m) = &p.primitive {
+                            let one = paint_stats(std::slice::from_ref(p), ppp);
+                            eprintln!("mesh tex {:?} clip {:?}: {} tris {:.0} px", m.texture_id, p.clip_rect, one.triangles, one.pixels);
+                        }
+                    }
+                }
                 self.done = true;
                 println!("{}", self.report());
                 return true;
@@ -78,12 +192,61 @@ impl Bench {
                 s.len()
             )
         }
+        let paint = match self.last_paint {
+            Some((p, window_px)) => format!(
+                "\nlast frame drawn: {} meshes, {} triangles, {:.2} Mpixel = {:.2}× the window",
+                p.meshes,
+                p.triangles,
+                p.pixels / 1e6,
+                p.pixels / window_px
+            ),
+            None => String::new(),
+        };
         format!(
-            "start to first frame: {:.3} s\nstart to terrain ready: {:.3} s\nframe interval while panning (ms): {}\nUI+layout per frame (ms): {}",
+            "start to first frame: {:.3} s\nstart to terrain ready: {:.3} s\nframe interval while panning (ms): {}\nUI+layout per frame (ms): {}\nCPU per frame before the swap (ms): {}{paint}",
             self.first_frame_s.unwrap_or(f64::NAN),
             self.ready_s.unwrap_or(f64::NAN),
             stats(&self.intervals_ms),
-            stats(&self.ui_ms)
+            stats(&self.ui_ms),
+            stats(&self.cpu_ms)
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use egui::pos2;
+
+    #[test]
+    fn clipped_area_of_a_triangle() {
+        let clip = Rect::from_min_max(pos2(0.0, 0.0), pos2(10.0, 10.0));
+        // Inside: ½·b·h.
+        let t = [pos2(1.0, 1.0), pos2(5.0, 1.0), pos2(1.0, 5.0)];
+        assert!((clipped_triangle_area(t, clip) - 8.0).abs() < 1e-6);
+        // Half outside: the right triangle (0,0)-(20,0)-(0,20) clipped to the 10×10 square
+        // is the square minus nothing (the hypotenuse passes through (10,10)): 100.
+        let big = [pos2(0.0, 0.0), pos2(20.0, 0.0), pos2(0.0, 20.0)];
+        assert!((clipped_triangle_area(big, clip) - 100.0).abs() < 1e-4);
+        // Outside entirely.
+        let away = [pos2(20.0, 20.0), pos2(30.0, 20.0), pos2(20.0, 30.0)];
+        assert_eq!(clipped_triangle_area(away, clip), 0.0);
+    }
+
+    #[test]
+    fn stats_count_a_clipped_quad() {
+        let mut mesh = egui::Mesh::default();
+        mesh.add_colored_rect(
+            Rect::from_min_max(pos2(-5.0, 0.0), pos2(5.0, 4.0)),
+            egui::Color32::WHITE,
+        );
+        let prims = vec![ClippedPrimitive {
+            clip_rect: Rect::from_min_max(pos2(0.0, 0.0), pos2(100.0, 100.0)),
+            primitive: Primitive::Mesh(mesh),
+        }];
+        let s = paint_stats(&prims, 2.0);
+        assert_eq!((s.meshes, s.triangles), (1, 2));
+        // 5 × 4 points inside the clip, at 2 pixels per point: 80 pixels.
+        assert!((s.pixels - 80.0).abs() < 1e-6, "{s:?}");
     }
 }

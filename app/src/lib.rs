@@ -38,6 +38,7 @@ pub mod default_scene;
 pub mod file_dialog;
 pub mod inspector;
 pub mod map_view;
+pub mod markers;
 pub mod mission_view;
 pub mod plan;
 pub mod profile_view;

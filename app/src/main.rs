@@ -95,6 +95,9 @@ fn main() -> anyhow::Result<()> {
     let mut native = native;
     // The benchmark measures frame times, not the display's refresh.
     native.glow_options.vsync = args.bench_frames.is_none();
+    // No dithering: the editor draws flat colours and an 8-bit relief texture (nothing that
+    // bands), and it is per-pixel work that software renderers (Mesa llvmpipe) pay for.
+    native.dithering = false;
     eframe::run_native(
         "Voltwake Studio",
         native,

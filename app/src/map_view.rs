@@ -3,6 +3,7 @@
 //! waypoints and buildings; drag to move; right-click to delete or insert.
 
 use crate::commands::Command;
+use crate::markers::DiscAtlas;
 use crate::plan::Plan;
 use crate::state::Selection;
 use crate::terrain_layer::{TerrainLayer, TerrainState};
@@ -62,6 +63,8 @@ pub struct MapView {
     /// Where a context menu was opened, in local metres.
     context_at: Option<(f64, f64)>,
     pub last_rect: Rect,
+    /// Marker sprites (made on the first frame, again when the scale changes).
+    discs: Option<DiscAtlas>,
 }
 
 impl Default for MapView {
@@ -77,6 +80,7 @@ impl Default for MapView {
             fit_pending: true,
             context_at: None,
             last_rect: Rect::NOTHING,
+            discs: None,
         }
     }
 }
@@ -199,9 +203,20 @@ impl MapView {
         let bg = ui.allocate_rect(rect, Sense::click_and_drag());
         bg.widget_info(|| WidgetInfo::labeled(WidgetType::Other, true, "Map"));
         let painter = ui.painter_at(rect);
-        painter.rect_filled(rect, 0.0, Color32::from_rgb(28, 32, 38));
-        self.draw_terrain(&painter, rect, &frame, input.terrain);
+        // No background fill: the window is cleared to the panels' colour, and on a software
+        // renderer every pixel drawn twice costs frame time. The terrain goes straight on it.
+        for (tex, r) in self.terrain_images(rect, input.terrain) {
+            painter.image(
+                tex,
+                r,
+                Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        }
         self.draw_grid(&painter, rect);
+        // Labels do not overlap: the first placed wins (mission points, airports, then
+        // waypoints; the selected or dragged waypoint's label is always shown).
+        let mut labels = LabelPlacer::default();
 
         // Buildings (interactive, below the route).
         for (i, b) in input.scene.buildings.iter().enumerate() {
@@ -284,7 +299,7 @@ impl MapView {
                 painter.add(Shape::line(pts, Stroke::new(width, color)));
             }
         }
-        self.draw_mission(&painter, rect, input.mission);
+        self.draw_mission(&painter, rect, input.mission, &mut labels);
         for p in input.cursor {
             let c = self.to_screen(rect, p[0], p[1]);
             painter.circle_stroke(c, 9.0, Stroke::new(3.0, Color32::from_rgb(255, 90, 70)));
@@ -317,7 +332,7 @@ impl MapView {
                 Color32::from_rgb(80, 160, 255),
                 Stroke::new(1.5, Color32::WHITE),
             ));
-            text_with_halo(&painter, p + vec2(10.0, -10.0), &a.ident, Color32::WHITE);
+            labels.place(&painter, p + vec2(10.0, -10.0), &a.ident, Color32::WHITE, false);
             let r = ui.interact(
                 Rect::from_center_size(p, Vec2::splat(2.0 * s)).intersect(rect),
                 ui.id().with(("airport", &a.ident)),
@@ -331,7 +346,10 @@ impl MapView {
             let _ = r.on_hover_text(format!("{} {} ({:.0} ft)", a.ident, a.name, a.elevation_ft));
         }
 
-        // Waypoints (on top).
+        // Waypoints (on top): all markers in one mesh, in a slot below their labels.
+        let atlas = DiscAtlas::ensure(&mut self.discs, ui.ctx()).clone();
+        let mut markers = atlas.mesh();
+        let marker_slot = painter.add(Shape::Noop);
         for w in &input.scene.waypoints {
             let (e, n) = frame.en_from_latlon(w.lat_deg, w.lon_deg);
             let p = self.to_screen(rect, e, n);
@@ -341,17 +359,23 @@ impl MapView {
             if !rect.expand(50.0).contains(p) && !dragging {
                 continue;
             }
-            painter.circle(
+            atlas.add_marker(
+                &mut markers,
                 p,
-                WAYPOINT_R,
                 if selected {
                     SELECT_COLOR
                 } else {
                     Color32::from_rgb(250, 250, 250)
                 },
-                Stroke::new(2.0, ROUTE_COLOR),
+                ROUTE_COLOR,
             );
-            text_with_halo(&painter, p + vec2(9.0, -9.0), &w.name, Color32::WHITE);
+            labels.place(
+                &painter,
+                p + vec2(9.0, -9.0),
+                &w.name,
+                Color32::WHITE,
+                selected || dragging,
+            );
             let hit =
                 Rect::from_center_size(p, Vec2::splat(2.0 * WAYPOINT_R + 6.0)).intersect(rect);
             if !hit.is_positive() {
@@ -397,6 +421,8 @@ impl MapView {
                 }
             });
         }
+
+        painter.set(marker_slot, Shape::mesh(markers));
 
         // Background: pan, zoom, tools, selecting legs, context menu.
         if let Some(p) = bg
@@ -559,6 +585,7 @@ impl MapView {
         painter: &egui::Painter,
         rect: Rect,
         m: &crate::mission_view::MissionOverlay,
+        labels: &mut LabelPlacer,
     ) {
         use crate::mission_view::MISSION_COLOR;
         for leg in &m.legs {
@@ -587,7 +614,7 @@ impl MapView {
                 MISSION_COLOR,
                 Stroke::new(1.5, Color32::BLACK),
             ));
-            text_with_halo(painter, c + vec2(9.0, 14.0), &p.label, MISSION_COLOR);
+            labels.place(painter, c + vec2(9.0, 14.0), &p.label, MISSION_COLOR, false);
         }
     }
 
@@ -628,26 +655,20 @@ impl MapView {
         best.map(|(i, _)| i)
     }
 
-    fn draw_terrain(
-        &self,
-        painter: &egui::Painter,
-        rect: Rect,
-        _frame: &LocalFrame,
-        t: &TerrainLayer,
-    ) {
+    /// The terrain textures and where they lie on the screen (those that meet the map).
+    fn terrain_images(&self, rect: Rect, t: &TerrainLayer) -> Vec<(egui::TextureId, Rect)> {
         let TerrainState::Ready { textures, .. } = &t.state else {
-            return;
+            return Vec::new();
         };
-        for (tex, g) in textures {
-            let a = self.to_screen(rect, g.east_min_m, g.north_max_m);
-            let b = self.to_screen(rect, g.east_max_m, g.north_min_m);
-            painter.image(
-                tex.id(),
-                Rect::from_two_pos(a, b),
-                Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
-                Color32::WHITE,
-            );
-        }
+        textures
+            .iter()
+            .map(|(tex, g)| {
+                let a = self.to_screen(rect, g.east_min_m, g.north_max_m);
+                let b = self.to_screen(rect, g.east_max_m, g.north_min_m);
+                (tex.id(), Rect::from_two_pos(a, b))
+            })
+            .filter(|(_, r)| r.intersects(rect))
+            .collect()
     }
 
     /// Grid lines every "round" distance (1, 2, 5 × 10^k m) so ~100 points apart.
@@ -753,7 +774,8 @@ pub fn building_corners(b: &Building) -> [(f64, f64); 4] {
     })
 }
 
-fn nice_step(target: f64) -> f64 {
+/// The smallest 1, 2 or 5 × 10^k at least `target` (grid and scale-bar steps).
+pub fn nice_step(target: f64) -> f64 {
     let k = 10f64.powf(target.max(1e-3).log10().floor());
     for m in [1.0, 2.0, 5.0, 10.0] {
         if m * k >= target {
@@ -773,23 +795,80 @@ fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
     (a + t * ab - p).length()
 }
 
-fn text_with_halo(painter: &egui::Painter, pos: Pos2, text: &str, color: Color32) {
-    let font = egui::FontId::proportional(13.0);
+/// Map text (bottom-left at `pos`) with a dark halo so it reads over any terrain; returns the
+/// screen rectangle it covers.
+fn text_with_halo(painter: &egui::Painter, pos: Pos2, text: &str, color: Color32) -> Rect {
+    let galley = label_galley(painter, text);
+    let rect = label_rect(pos, &galley);
+    paint_label(painter, rect, galley, color);
+    rect
+}
+
+fn label_galley(painter: &egui::Painter, text: &str) -> std::sync::Arc<egui::Galley> {
+    painter.layout_no_wrap(
+        text.to_owned(),
+        egui::FontId::proportional(13.0),
+        Color32::WHITE,
+    )
+}
+
+fn label_rect(pos: Pos2, galley: &egui::Galley) -> Rect {
+    egui::Align2::LEFT_BOTTOM.anchor_size(pos, galley.size())
+}
+
+fn paint_label(
+    painter: &egui::Painter,
+    rect: Rect,
+    galley: std::sync::Arc<egui::Galley>,
+    color: Color32,
+) {
     for d in [
         vec2(1.0, 1.0),
         vec2(-1.0, -1.0),
         vec2(1.0, -1.0),
         vec2(-1.0, 1.0),
     ] {
-        painter.text(
-            pos + d,
-            egui::Align2::LEFT_BOTTOM,
-            text,
-            font.clone(),
-            Color32::BLACK,
-        );
+        painter.galley_with_override_text_color(rect.min + d, galley.clone(), Color32::BLACK);
     }
-    painter.text(pos, egui::Align2::LEFT_BOTTOM, text, font, color);
+    painter.galley_with_override_text_color(rect.min, galley, color);
+}
+
+/// Places map labels so that none overlaps another: a dense route (a survey pattern of
+/// hundreds of legs) stays readable instead of becoming a smear of names.
+#[derive(Default)]
+pub struct LabelPlacer {
+    taken: Vec<Rect>,
+}
+
+impl LabelPlacer {
+    /// Draw `text` unless it would overlap a label already placed (`force` draws it anyway).
+    /// Returns whether it was drawn.
+    pub fn place(
+        &mut self,
+        painter: &egui::Painter,
+        pos: Pos2,
+        text: &str,
+        color: Color32,
+        force: bool,
+    ) -> bool {
+        let galley = label_galley(painter, text);
+        let rect = label_rect(pos, &galley);
+        if !self.try_take(rect, force) {
+            return false;
+        }
+        paint_label(painter, rect, galley, color);
+        true
+    }
+
+    /// Claim `rect` (plus a 2-point margin) if it is free or `force`d.
+    pub fn try_take(&mut self, rect: Rect, force: bool) -> bool {
+        let r = rect.expand(2.0);
+        if !force && self.taken.iter().any(|t| t.intersects(r)) {
+            return false;
+        }
+        self.taken.push(r);
+        true
+    }
 }
 
 #[cfg(test)]
@@ -809,6 +888,20 @@ mod tests {
         assert_eq!(p, pos2(410.0 + 100.0, 320.0 + 100.0));
         let (e, n) = v.to_en(rect, p);
         assert!((e - 2250.0).abs() < 1e-3 && (n + 1750.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn labels_do_not_overlap_unless_forced() {
+        let mut p = LabelPlacer::default();
+        let a = Rect::from_min_size(pos2(0.0, 0.0), vec2(40.0, 14.0));
+        assert!(p.try_take(a, false));
+        // Overlapping (or within the margin): refused.
+        assert!(!p.try_take(a.translate(vec2(30.0, 5.0)), false));
+        assert!(!p.try_take(a.translate(vec2(41.0, 0.0)), false));
+        // Clear of it: placed.
+        assert!(p.try_take(a.translate(vec2(50.0, 0.0)), false));
+        // The selected waypoint's label is always drawn.
+        assert!(p.try_take(a.translate(vec2(10.0, 0.0)), true));
     }
 
     #[test]

@@ -117,7 +117,10 @@ impl TerrainLayer {
                         let tex = ctx.load_texture(
                             format!("terrain-{i}"),
                             ci,
-                            egui::TextureOptions::LINEAR,
+                            // Mipmapped: the 2048-pixel relief is usually shown a few
+                            // times smaller, and panning it unfiltered shimmers.
+                            egui::TextureOptions::LINEAR
+                                .with_mipmap_mode(Some(egui::TextureFilter::Linear)),
                         );
                         (
                             tex,

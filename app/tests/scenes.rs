@@ -102,11 +102,12 @@ fn every_shipped_scene_opens_without_errors() {
 #[test]
 fn other_vehicle_classes_run_from_the_editor() {
     let dir = tempfile::tempdir().unwrap();
-    // The shipped lift+cruise route scenes attach airwake tables, which this simulator build
-    // refuses ("the airwake module is not merged"); they are opened above but not run here.
+    // Quadrotor, hybrid, and the lift+cruise rotor fault in the vertiport's wake (its baked
+    // airwake table is sampled every tick).
     for (scene, metric) in [
         ("quadrotor_30nm_500m.toml", "energy"),
         ("egenius_max_range.toml", "fuel"),
+        ("rooftop_approach_rotor1_fault.toml", "fault_time"),
     ] {
         let p = scenes_dir().join(scene);
         let mut h = open(&p, dir.path());
