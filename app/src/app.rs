@@ -994,8 +994,13 @@ impl StudioApp {
                     .iter()
                     .map(|a| frame.en_from_latlon(a.lat_deg, a.lon_deg))
                     .collect();
-                self.profile
-                    .update(self.doc.version(), &self.plan, &frame, &self.terrain, &airports);
+                self.profile.update(
+                    self.doc.version(),
+                    &self.plan,
+                    &frame,
+                    &self.terrain,
+                    &airports,
+                );
                 if let Some(seg) = self.profile.ui(ui, None) {
                     self.selection = Selection::Segment(seg);
                 }

@@ -18,13 +18,14 @@ pub struct PaintStats {
 /// Area of a triangle clipped to `clip` (Sutherland–Hodgman against the four edges).
 pub fn clipped_triangle_area(tri: [Pos2; 3], clip: Rect) -> f64 {
     let mut poly: Vec<Pos2> = tri.to_vec();
-    let edges: [(fn(Pos2, Rect) -> f32, f32); 4] = [
-        (|p, r| p.x - r.min.x, 0.0),
-        (|p, r| r.max.x - p.x, 0.0),
-        (|p, r| p.y - r.min.y, 0.0),
-        (|p, r| r.max.y - p.y, 0.0),
+    // Signed distance inside each edge (left, right, top, bottom).
+    let edges: [fn(Pos2, Rect) -> f32; 4] = [
+        |p, r| p.x - r.min.x,
+        |p, r| r.max.x - p.x,
+        |p, r| p.y - r.min.y,
+        |p, r| r.max.y - p.y,
     ];
-    for (inside, _) in edges {
+    for inside in edges {
         if poly.is_empty() {
             break;
         }
@@ -163,7 +164,10 @@ impl Bench {
                     for p in &prims {
                         if let Primitive::Mesh(m) = &p.primitive {
                             let one = paint_stats(std::slice::from_ref(p), ppp);
-                            eprintln!("mesh tex {:?} clip {:?}: {} tris {:.0} px", m.texture_id, p.clip_rect, one.triangles, one.pixels);
+                            eprintln!(
+                                "mesh tex {:?} clip {:?}: {} tris {:.0} px",
+                                m.texture_id, p.clip_rect, one.triangles, one.pixels
+                            );
                         }
                     }
                 }

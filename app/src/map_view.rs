@@ -332,7 +332,13 @@ impl MapView {
                 Color32::from_rgb(80, 160, 255),
                 Stroke::new(1.5, Color32::WHITE),
             ));
-            labels.place(&painter, p + vec2(10.0, -10.0), &a.ident, Color32::WHITE, false);
+            labels.place(
+                &painter,
+                p + vec2(10.0, -10.0),
+                &a.ident,
+                Color32::WHITE,
+                false,
+            );
             let r = ui.interact(
                 Rect::from_center_size(p, Vec2::splat(2.0 * s)).intersect(rect),
                 ui.id().with(("airport", &a.ident)),

@@ -294,14 +294,16 @@ impl ProfileView {
             if p.warnings.len() > INLINE_WARNINGS {
                 let more = p.warnings.len() - INLINE_WARNINGS;
                 ui.menu_button(format!("{more} more ⏷"), |ui| {
-                    egui::ScrollArea::vertical().max_height(300.0).show(ui, |ui| {
-                        for w in &p.warnings[INLINE_WARNINGS..] {
-                            if let Some(s) = warning_link(ui, w) {
-                                clicked = Some(s);
-                                ui.close();
+                    egui::ScrollArea::vertical()
+                        .max_height(300.0)
+                        .show(ui, |ui| {
+                            for w in &p.warnings[INLINE_WARNINGS..] {
+                                if let Some(s) = warning_link(ui, w) {
+                                    clicked = Some(s);
+                                    ui.close();
+                                }
                             }
-                        }
-                    });
+                        });
                 });
             }
         });
@@ -444,7 +446,11 @@ mod tests {
         assert!((w.min_clearance_m - 50.0).abs() < 1e-6);
         // The drawn profile keeps the peak (its bin shows the lowest clearance).
         assert!(p.dist_m.len() <= 11);
-        let top = p.terrain_msl_m.iter().flatten().fold(0.0_f64, |a, b| a.max(*b));
+        let top = p
+            .terrain_msl_m
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |a, b| a.max(*b));
         assert_eq!(top, 450.0);
         assert_eq!(p.check_step_m, CHECK_STEP_M);
     }
@@ -510,7 +516,11 @@ mod tests {
         let flat = |_: f64, _: f64| Some(0.0);
         let p = compute_profile(&plan, &frame, &flat, 152.4, &[], 50);
         assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
-        assert!((p.warnings[0].to_m - 3_048.0).abs() <= CHECK_STEP_M, "{:?}", p.warnings);
+        assert!(
+            (p.warnings[0].to_m - 3_048.0).abs() <= CHECK_STEP_M,
+            "{:?}",
+            p.warnings
+        );
         let p = compute_profile(&plan, &frame, &flat, 152.4, &[(0.0, 0.0)], 50);
         assert!(p.warnings.is_empty(), "{:?}", p.warnings);
         // An airport far away exempts nothing.
