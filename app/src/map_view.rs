@@ -828,12 +828,7 @@ fn paint_label(
     galley: std::sync::Arc<egui::Galley>,
     color: Color32,
 ) {
-    for d in [
-        vec2(1.0, 1.0),
-        vec2(-1.0, -1.0),
-        vec2(1.0, -1.0),
-        vec2(-1.0, 1.0),
-    ] {
+    for d in [vec2(1.0, 1.0), vec2(-1.0, -1.0)] {
         painter.galley_with_override_text_color(rect.min + d, galley.clone(), Color32::BLACK);
     }
     painter.galley_with_override_text_color(rect.min, galley, color);
