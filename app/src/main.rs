@@ -22,7 +22,8 @@ struct Args {
     /// Benchmark: pan the map for N frames once loaded, print frame times and exit.
     #[arg(long, value_name = "N")]
     bench_frames: Option<u32>,
-    /// Benchmark: replace the route with one of N segments.
+    /// Benchmark: replace the route with N segments (a climb, then survey legs over the 1° tile
+    /// of the scene origin).
     #[arg(long, value_name = "N")]
     bench_segments: Option<usize>,
     /// Use these terrain files instead of the scene's (e.g. the full-resolution tile).
