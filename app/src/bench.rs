@@ -2,9 +2,11 @@
 //! print frame statistics (not a test; numbers go to BENCHMARKS.md), with what the last frame
 //! asked the renderer to draw: triangles and pixels (a software renderer's cost).
 
+use crate::commands::Command;
 use egui::epaint::{ClippedPrimitive, Primitive};
 use egui::{Pos2, Rect};
 use std::time::Instant;
+use voltwake_sim::scenario::{PowerSetting, Scene, Segment};
 
 /// What one frame's meshes cost to rasterise.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -217,6 +219,46 @@ impl Bench {
     }
 }
 
+/// `scene` with its route replaced by an `n`-segment survey flight over the 1° × 1° tile that
+/// holds its origin (benchmark: the whole route lies on the full-resolution terrain): a climb
+/// to 9,500 ft MSL (clear of the tile's highest ground, Frazier Mountain at 8,013 ft, by
+/// more than the 500 ft minimum), then `n − 1` cruise legs in lawn-mower rows 0.8° long.
+pub fn survey_route(s: &Scene, n: usize) -> Scene {
+    let (lat_s, lon_w) = (s.origin.lat_deg.floor(), s.origin.lon_deg.floor());
+    let mut scene = s.clone();
+    scene.waypoints.clear();
+    scene.route = None;
+    let legs = n.saturating_sub(1).max(1);
+    let rows = legs.div_ceil(2);
+    for i in 0..legs {
+        let row = i / 2;
+        let lat = lat_s + 0.95 - 0.9 * row as f64 / rows as f64;
+        // Each row is flown west to east or back: 2 waypoints per row.
+        let east = (i % 2 == 0) == (row % 2 == 0);
+        let lon = lon_w + if east { 0.1 } else { 0.9 };
+        let _ = Command::AddWaypoint {
+            lat_deg: lat,
+            lon_deg: lon,
+        }
+        .apply(&mut scene);
+    }
+    let first = scene.waypoints.first().map(|w| w.name.clone());
+    let _ = Command::InsertSegment {
+        index: 0,
+        segment: Segment::Climb {
+            airspeed_kias: 75.0,
+            to_alt_ft: 9500.0,
+            climb_rate_fpm: None,
+            flight_path_deg: None,
+            power: Some(PowerSetting::MaxContinuous),
+            to: first,
+            heading_deg: None,
+        },
+    }
+    .apply(&mut scene);
+    scene
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,6 +277,23 @@ mod tests {
         // Outside entirely.
         let away = [pos2(20.0, 20.0), pos2(30.0, 20.0), pos2(20.0, 30.0)];
         assert_eq!(clipped_triangle_area(away, clip), 0.0);
+    }
+
+    #[test]
+    fn the_survey_route_has_n_segments_inside_the_tile() {
+        let mut s = crate::default_scene::empty_scene();
+        s.origin.lat_deg = 34.2;
+        s.origin.lon_deg = -118.5;
+        let r = survey_route(&s, 200);
+        let route = r.route.as_ref().unwrap();
+        assert_eq!(route.segments.len(), 200);
+        assert!(
+            matches!(route.segments[0], Segment::Climb { to_alt_ft, .. } if to_alt_ft == 9500.0)
+        );
+        assert_eq!(r.waypoints.len(), 199);
+        for w in &r.waypoints {
+            assert!((34.0..=35.0).contains(&w.lat_deg) && (-119.0..=-118.0).contains(&w.lon_deg));
+        }
     }
 
     #[test]

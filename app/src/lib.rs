@@ -37,6 +37,7 @@ pub mod commands;
 pub mod default_scene;
 pub mod file_dialog;
 pub mod inspector;
+pub mod map_labels;
 pub mod map_view;
 pub mod markers;
 pub mod mission_view;

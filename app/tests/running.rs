@@ -165,31 +165,7 @@ fn an_invalid_scene_is_not_run_and_says_why() {
 #[test]
 fn run_a_real_short_scene_and_read_final_soc_in_the_results_panel() {
     let dir = tempfile::tempdir().unwrap();
-    let asset = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../assets/aircraft/velis_electro.toml")
-        .canonicalize()
-        .unwrap();
-    let mut s = voltwake_studio::default_scene::empty_scene();
-    s.name = "short cruise".into();
-    s.aircraft.asset = asset;
-    s.route = Some(voltwake_sim::scenario::Route {
-        mode: Default::default(),
-        transition: Default::default(),
-        start: voltwake_sim::scenario::RouteStart {
-            at: "KVNY".into(),
-            alt_ft: Some(3000.0),
-            heading_deg: Some(160.0),
-        },
-        segments: vec![voltwake_sim::scenario::Segment::Cruise {
-            airspeed_kias: 80.0,
-            to: None,
-            heading_deg: Some(160.0),
-            distance_nm: None,
-            duration_s: Some(20.0),
-        }],
-    });
-    let p = dir.path().join("short.toml");
-    std::fs::write(&p, toml::to_string_pretty(&s).unwrap()).unwrap();
+    let p = write_short_cruise(dir.path());
     let mut o = options(dir.path());
     o.scene = Some(p);
     let mut h = harness(o);

@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use voltwake_sim::scenario::fixtures::route_scene_toml;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -34,30 +35,19 @@ fn write(dir: &Path, name: &str, body: &str) -> PathBuf {
 
 /// A short valid scene (no terrain) in `dir`, with extra TOML appended to `[route]`'s segments.
 fn hop_scene(dir: &Path, extra_segment: &str) -> PathBuf {
-    let asset = repo().join("assets/aircraft/velis_electro.toml");
-    let body = format!(
-        r#"schema_version = 1
-name = "cli hop"
-[origin]
-lat_deg = 34.0
-lon_deg = -118.0
-[aircraft]
-asset = "{}"
-[[airports]]
-ident = "AAA"
-lat_deg = 34.0
-lon_deg = -118.0
-elevation_ft = 0.0
-[route]
-start = {{ at = "AAA", alt_ft = 2000.0, heading_deg = 0.0 }}
-[[route.segments]]
+    let segments = format!(
+        r#"[[route.segments]]
 type = "cruise"
 airspeed_kias = 90.0
 heading_deg = 0.0
 duration_s = 30.0
-{extra_segment}
-"#,
-        asset.display()
+{extra_segment}"#
+    );
+    let body = route_scene_toml(
+        "cli hop",
+        &repo().join("assets/aircraft/velis_electro.toml"),
+        2000.0,
+        &segments,
     );
     write(dir, "hop.toml", &body)
 }

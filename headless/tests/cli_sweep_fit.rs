@@ -3,6 +3,7 @@
 use clap::Parser;
 use std::path::{Path, PathBuf};
 use voltwake_cli::{cmd_fit, cmd_sweep, cmd_synth_logs};
+use voltwake_sim::scenario::fixtures::route_scene_toml;
 
 #[derive(Parser, Debug)]
 enum Cmd {
@@ -21,23 +22,11 @@ fn repo() -> PathBuf {
 }
 
 fn hop(dir: &Path) -> PathBuf {
-    let text = format!(
-        r#"
-schema_version = 1
-name = "cli hop"
-[origin]
-lat_deg = 34.0
-lon_deg = -118.0
-[aircraft]
-asset = "{}"
-[[airports]]
-ident = "AAA"
-lat_deg = 34.0
-lon_deg = -118.0
-elevation_ft = 0.0
-[route]
-start = {{ at = "AAA", alt_ft = 2000.0, heading_deg = 0.0 }}
-[[route.segments]]
+    let text = route_scene_toml(
+        "cli hop",
+        &repo().join("assets/aircraft/velis_electro.toml"),
+        2000.0,
+        r#"[[route.segments]]
 type = "climb"
 airspeed_kias = 75.0
 power = "max_continuous"
@@ -54,7 +43,6 @@ airspeed_kias = 80.0
 to_alt_ft = 2500.0
 heading_deg = 0.0
 "#,
-        repo().join("assets/aircraft/velis_electro.toml").display()
     );
     let p = dir.join("hop.toml");
     std::fs::write(&p, text).unwrap();

@@ -7,6 +7,7 @@ use voltwake_sim::mission::sweep::{
     self, Design, RUNS_CSV, SUMMARY, Shard, SweepOptions, SweepSpec, parse_vary,
 };
 use voltwake_sim::runner::RunControl;
+use voltwake_sim::scenario::fixtures::route_scene_toml;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -14,24 +15,11 @@ fn repo() -> PathBuf {
 
 /// A two-minute hop (climb then cruise) with no terrain: quick to run many times.
 fn scene(dir: &Path) -> PathBuf {
-    let asset = repo().join("assets/aircraft/velis_electro.toml");
-    let text = format!(
-        r#"
-schema_version = 1
-name = "sweep test hop"
-[origin]
-lat_deg = 34.0
-lon_deg = -118.0
-[aircraft]
-asset = "{}"
-[[airports]]
-ident = "AAA"
-lat_deg = 34.0
-lon_deg = -118.0
-elevation_ft = 0.0
-[route]
-start = {{ at = "AAA", alt_ft = 2000.0, heading_deg = 0.0 }}
-[[route.segments]]
+    let text = route_scene_toml(
+        "sweep test hop",
+        &repo().join("assets/aircraft/velis_electro.toml"),
+        2000.0,
+        r#"[[route.segments]]
 type = "climb"
 airspeed_kias = 75.0
 climb_rate_fpm = 300.0
@@ -43,7 +31,6 @@ airspeed_kias = 90.0
 heading_deg = 0.0
 duration_s = 60.0
 "#,
-        asset.display()
     );
     let p = dir.join("hop.toml");
     std::fs::write(&p, text).unwrap();

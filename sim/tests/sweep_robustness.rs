@@ -8,36 +8,24 @@ use voltwake_sim::mission::sweep::{
     self, Design, JOURNAL, RUNS_CSV, RunStatus, SweepOptions, SweepSpec, parse_vary, read_journal,
 };
 use voltwake_sim::runner::RunControl;
+use voltwake_sim::scenario::fixtures::route_scene_toml;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// 40 s of level cruise with no terrain.
 fn scene(dir: &Path) -> PathBuf {
-    let asset = repo().join("assets/aircraft/velis_electro.toml");
-    let text = format!(
-        r#"
-schema_version = 1
-name = "sweep test cruise"
-[origin]
-lat_deg = 34.0
-lon_deg = -118.0
-[aircraft]
-asset = "{}"
-[[airports]]
-ident = "AAA"
-lat_deg = 34.0
-lon_deg = -118.0
-elevation_ft = 0.0
-[route]
-start = {{ at = "AAA", alt_ft = 3000.0, heading_deg = 0.0 }}
-[[route.segments]]
+    let text = route_scene_toml(
+        "sweep test cruise",
+        &repo().join("assets/aircraft/velis_electro.toml"),
+        3000.0,
+        r#"[[route.segments]]
 type = "cruise"
 airspeed_kias = 90.0
 heading_deg = 0.0
 duration_s = 40.0
 "#,
-        asset.display()
     );
     let p = dir.join("cruise.toml");
     std::fs::write(&p, text).unwrap();

@@ -6,6 +6,7 @@
 //! `alt_ft`, `isa_delta_c`); inside the code everything is converted to SI.
 
 pub mod evtol;
+pub mod fixtures;
 pub mod hybrid;
 mod load;
 pub mod multirotor;
