@@ -251,6 +251,7 @@ pub fn survey_route(s: &Scene, n: usize) -> Scene {
             climb_rate_fpm: None,
             flight_path_deg: None,
             power: Some(PowerSetting::MaxContinuous),
+            power_kw: None,
             to: first,
             heading_deg: None,
         },

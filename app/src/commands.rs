@@ -468,6 +468,7 @@ mod tests {
             climb_rate_fpm: Some(500.0),
             flight_path_deg: None,
             power: None,
+            power_kw: None,
             to: Some("WP1".into()),
             heading_deg: None,
         };

@@ -10,6 +10,10 @@ const TO_ALT: NumSpec = NumSpec::new("Target altitude", "ft MSL", -1000.0, 60_00
 const CLIMB_RATE: NumSpec = NumSpec::new("Climb rate", "ft/min", 1.0, 10_000.0).decimals(0);
 const DESCENT_RATE: NumSpec = NumSpec::new("Descent rate", "ft/min", 1.0, 10_000.0).decimals(0);
 const FPA: NumSpec = NumSpec::new("Flight-path angle", "deg", 0.1, 45.0);
+const POWER_KW: NumSpec =
+    NumSpec::new("Indicated power", "kW (battery)", 1.0, 10_000.0).decimals(1);
+/// Default indicated climb power for a new power-by-kW climb: the Velis POH climb power.
+const DEFAULT_CLIMB_KW: f64 = 48.0;
 const HEADING: NumSpec = NumSpec::new("Heading", "deg true", 0.0, 360.0);
 const DISTANCE: NumSpec = NumSpec::new("Distance", "NM", 0.0, 5000.0).decimals(2);
 const DURATION: NumSpec = NumSpec::new("Duration", "s", 0.0, 86_400.0);
@@ -75,6 +79,7 @@ pub fn convert_segment(s: &Segment, kind: &str, current_alt_ft: f64) -> Segment 
             climb_rate_fpm: Some(500.0),
             flight_path_deg: None,
             power: None,
+            power_kw: None,
             to,
             heading_deg: None,
         },
@@ -153,6 +158,7 @@ pub fn segment_ui(
                     climb_rate_fpm,
                     flight_path_deg,
                     power,
+                    power_kw,
                     to,
                     heading_deg,
                     ..
@@ -163,7 +169,9 @@ pub fn segment_ui(
                         return;
                     }
                     ui.label("Climb by");
-                    let mode = if power.is_some() {
+                    let mode = if power_kw.is_some() {
+                        3
+                    } else if power.is_some() {
                         2
                     } else if flight_path_deg.is_some() {
                         1
@@ -174,13 +182,15 @@ pub fn segment_ui(
                     ui.horizontal(|ui| {
                         ui.radio_value(&mut new_mode, 0, "rate");
                         ui.radio_value(&mut new_mode, 1, "flight-path angle");
-                        ui.radio_value(&mut new_mode, 2, "power");
+                        ui.radio_value(&mut new_mode, 2, "power setting");
+                        ui.radio_value(&mut new_mode, 3, "indicated kW");
                     });
                     ui.end_row();
                     if new_mode != mode {
                         *climb_rate_fpm = (new_mode == 0).then_some(500.0);
                         *flight_path_deg = (new_mode == 1).then_some(3.0);
                         *power = (new_mode == 2).then_some(PowerSetting::MaxContinuous);
+                        *power_kw = (new_mode == 3).then_some(DEFAULT_CLIMB_KW);
                         out.push(set(s.clone(), "climb mode"));
                         return;
                     }
@@ -200,6 +210,15 @@ pub fn segment_ui(
                             {
                                 *flight_path_deg = Some(v);
                                 out.push(set(s.clone(), "flight-path angle"));
+                                return;
+                            }
+                        }
+                        3 => {
+                            if let Some(v) =
+                                num_field(ui, index, POWER_KW, power_kw.unwrap_or(DEFAULT_CLIMB_KW))
+                            {
+                                *power_kw = Some(v);
+                                out.push(set(s.clone(), "indicated power"));
                                 return;
                             }
                         }

@@ -205,6 +205,7 @@ fn invalid_segment_is_marked_with_the_simulators_reason() {
             climb_rate_fpm: Some(500.0),
             flight_path_deg: Some(3.0),
             power: None,
+            power_kw: None,
             to: Some("WP1".into()),
             heading_deg: None,
         },

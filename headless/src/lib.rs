@@ -12,4 +12,5 @@ pub mod cmd_size_hybrid;
 pub mod cmd_sweep;
 pub mod cmd_synth_logs;
 pub mod cmd_validate;
+pub mod cmd_validate_model;
 pub mod scenes;

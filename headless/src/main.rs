@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use voltwake_cli::{
     cmd_bake_airwake, cmd_bench, cmd_check, cmd_fit, cmd_lbm_bench, cmd_mission_calc, cmd_run,
-    cmd_size_hybrid, cmd_sweep, cmd_synth_logs, cmd_validate,
+    cmd_size_hybrid, cmd_sweep, cmd_synth_logs, cmd_validate, cmd_validate_model,
 };
 
 #[derive(Parser, Debug)]
@@ -24,6 +24,9 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Check scenes without running them: schema, ranges, assets, trim of every segment.
     Validate(cmd_validate::ValidateArgs),
+    /// Fly an aircraft's published reference conditions with the full model: model against
+    /// reference, Markdown report with plots, non-zero exit when a row is out of tolerance.
+    ValidateModel(cmd_validate_model::ValidateModelArgs),
     /// Run every scene with stored expectations and compare its metrics (regression check).
     Check(cmd_check::CheckArgs),
     /// Benchmark the default mission (real-time factor, .rrd write time).
@@ -71,6 +74,13 @@ fn main() -> Result<()> {
             let failed = cmd_validate::run(&a)?;
             if failed > 0 {
                 anyhow::bail!("{failed} scene(s) invalid");
+            }
+        }
+        Command::ValidateModel(a) => {
+            let report = cmd_validate_model::run(&a)?;
+            let failed = report.count(voltwake_sim::validation::report::Status::Fail);
+            if failed > 0 {
+                anyhow::bail!("{failed} reference row(s) outside their tolerance");
             }
         }
         Command::Check(a) => {

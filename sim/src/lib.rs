@@ -31,5 +31,6 @@ pub mod thermal;
 pub mod time;
 pub mod trim;
 pub mod units;
+pub mod validation;
 pub mod vehicle;
 pub mod wind;

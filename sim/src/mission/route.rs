@@ -47,6 +47,8 @@ pub enum Profile {
     FlightPath { rad: f64 },
     /// Fixed power setting (max continuous, take-off, idle).
     Power { setting: PowerSetting },
+    /// Battery-side (indicated) power, W, within the maximum-continuous envelope.
+    BatteryPower { w: f64 },
     /// Level flight at the altitude the leg starts at.
     Level,
 }
@@ -154,6 +156,7 @@ impl RoutePlan {
                     climb_rate_fpm,
                     flight_path_deg,
                     power,
+                    power_kw,
                     to,
                     heading_deg,
                 } => Leg {
@@ -164,14 +167,15 @@ impl RoutePlan {
                     end: EndCondition::AltitudeAbove {
                         alt_msl_m: ft_to_m(*to_alt_ft),
                     },
-                    profile: match (climb_rate_fpm, flight_path_deg, power) {
-                        (Some(r), _, _) => Profile::VerticalSpeed {
+                    profile: match (climb_rate_fpm, flight_path_deg, power, power_kw) {
+                        (Some(r), _, _, _) => Profile::VerticalSpeed {
                             mps: fpm_to_mps(*r),
                         },
-                        (_, Some(g), _) => Profile::FlightPath {
+                        (_, Some(g), _, _) => Profile::FlightPath {
                             rad: g.to_radians(),
                         },
-                        (_, _, Some(p)) => Profile::Power { setting: *p },
+                        (_, _, Some(p), _) => Profile::Power { setting: *p },
+                        (_, _, _, Some(kw)) => Profile::BatteryPower { w: kw * 1000.0 },
                         _ => {
                             return Err(RouteError {
                                 field: f("climb_rate_fpm"),

@@ -77,6 +77,13 @@ pub struct BatterySection {
     pub cells_parallel: u32,
     pub cutoff_voltage_v: f64,
     pub resistance_growth_per_soh_loss: f64,
+    /// Calibrated cell capacity, A·h, in place of the cell file's (applied by
+    /// [`ElectricChainParams::load`]): the pack's cell may differ from the cell whose curves are used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_capacity_ah: Option<f64>,
+    /// Calibrated factor on the cell file's resistance tables (R0 and the RC resistances).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_resistance_scale: Option<f64>,
 }
 
 impl BatterySection {
@@ -126,8 +133,31 @@ impl ElectricChainParams {
                 .in_file(path));
             }
             let cell_path = resolve_relative(path, Path::new(&rel));
-            let cell: CellParams = load_toml(&cell_path)?;
+            let mut cell: CellParams = load_toml(&cell_path)?;
             cell.validate().map_err(|e| e.in_file(&cell_path))?;
+            if let Some(c) = p.battery.cell_capacity_ah {
+                if !(c.is_finite() && c > 0.0) {
+                    return Err(PowertrainError::invalid(
+                        "battery.cell_capacity_ah",
+                        "must be a positive number",
+                    )
+                    .in_file(path));
+                }
+                cell.capacity_ah = c;
+            }
+            if let Some(s) = p.battery.cell_resistance_scale {
+                if !(s.is_finite() && s > 0.0) {
+                    return Err(PowertrainError::invalid(
+                        "battery.cell_resistance_scale",
+                        "must be a positive number",
+                    )
+                    .in_file(path));
+                }
+                cell.r0_ohm
+                    .iter_mut()
+                    .chain(cell.r1_ohm.iter_mut())
+                    .for_each(|r| *r *= s);
+            }
             p.battery.cell = Some(cell);
         }
         p.validate().map_err(|e| e.in_file(path))?;
@@ -454,6 +484,8 @@ impl ElectricChain {
     }
 
     /// Throttle for the max-continuous and take-off settings at this flight condition.
+    /// Maximum continuous is capped by its torque, its power and its rated speed (TCDS: 49.2 kW
+    /// at 2,350 rpm; a fixed-pitch propeller in thin air reaches the speed first).
     pub fn throttle_for_setting(
         &self,
         setting: PowerSettingKind,
@@ -473,9 +505,69 @@ impl ElectricChain {
                 } else {
                     p_mc / self.prop.omega_for_power(p_mc, v, rho)
                 };
-                (q / q_max).clamp(0.0, 1.0)
+                let q_speed = self
+                    .prop
+                    .point(self.motor.max_continuous_speed_rad_s(), v, rho)
+                    .torque_nm
+                    .max(0.0);
+                (q.min(q_speed) / q_max).clamp(0.0, 1.0)
             }
         }
+    }
+
+    /// Throttle at which the battery delivers `battery_power_w` at its terminals (the power the
+    /// cockpit indicates) at this flight condition and the present battery state; the highest
+    /// throttle the battery can deliver when it cannot deliver that much. Bisection: the
+    /// terminal power rises monotonically with throttle.
+    pub fn throttle_for_battery_power(
+        &self,
+        battery_power_w: f64,
+        tas_mps: f64,
+        rho_kg_m3: f64,
+    ) -> f64 {
+        let p = |thr: f64| {
+            let op = self.op_point(thr, tas_mps, rho_kg_m3);
+            (op.current_a * op.voltage_v, op.supply)
+        };
+        let (p_full, _) = p(1.0);
+        if !(battery_power_w > 0.0) {
+            return 0.0;
+        }
+        if p_full <= battery_power_w {
+            return self.op_point(1.0, tas_mps, rho_kg_m3).throttle;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..50 {
+            let m = 0.5 * (lo + hi);
+            let (pm, supply) = p(m);
+            if pm < battery_power_w && supply == SupplyStatus::Normal {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Losses and battery-side power at a given shaft torque and speed, now (for the efficiency
+    /// of the chain at a rating point): (motor loss W, inverter loss W, battery power W); `None`
+    /// when the battery cannot deliver it.
+    pub fn electrical_at_shaft(&self, torque_nm: f64, omega_rad_s: f64) -> Option<(f64, f64, f64)> {
+        let s = ShaftPoint {
+            thrust_n: 0.0,
+            torque_nm,
+            omega_rad_s,
+            shaft_power_w: torque_nm * omega_rad_s,
+        };
+        self.electrical(&s)
+            .map(|(ml, il, _p_dc, i, v)| (ml, il, i * v))
+    }
+
+    /// The full operating point at a throttle, without changing any state (for steady-state
+    /// performance checks such as `voltwake validate-model`).
+    pub fn operating_point(&self, throttle: f64, tas_mps: f64, rho_kg_m3: f64) -> ChainOutput {
+        let op = self.op_point(throttle, tas_mps, rho_kg_m3);
+        self.output_of(&op, tas_mps, rho_kg_m3)
     }
 
     /// Throttle that gives a required thrust at this flight condition (`None` when the thrust
@@ -522,7 +614,14 @@ impl ElectricChain {
                 self.above_mc_s = 0.0;
             }
         }
-        let cooling = self.cooling_speed_mps(op.shaft.thrust_n, tas_mps, air.density_kg_m3);
+        let mut out = self.output_of(&op, tas_mps, air.density_kg_m3);
+        out.battery_heat_w = battery_heat_w;
+        out.battery_ocv_v = ocv;
+        out
+    }
+
+    fn output_of(&self, op: &OpPoint, tas_mps: f64, rho_kg_m3: f64) -> ChainOutput {
+        let cooling = self.cooling_speed_mps(op.shaft.thrust_n, tas_mps, rho_kg_m3);
         ChainOutput {
             throttle_applied: op.throttle,
             thrust_n: op.shaft.thrust_n,
@@ -536,8 +635,8 @@ impl ElectricChain {
             battery_current_a: op.current_a,
             battery_voltage_v: op.voltage_v,
             battery_power_w: op.current_a * op.voltage_v,
-            battery_heat_w,
-            battery_ocv_v: ocv,
+            battery_heat_w: self.battery.heat_w(op.current_a),
+            battery_ocv_v: self.battery.open_circuit_voltage_v(),
             soc: self.battery.soc(),
             battery_temp_c: self.battery_th.temp_c(),
             motor_temp_c: self.motor_th.temp_c(),

@@ -146,6 +146,10 @@ impl Motor {
     pub fn max_speed_rad_s(&self) -> f64 {
         self.omega_max
     }
+    /// The speed the maximum continuous rating is given at, the continuous speed limit, rad/s.
+    pub fn max_continuous_speed_rad_s(&self) -> f64 {
+        self.omega_mc
+    }
     /// Torque and power limits of a setting: (torque N·m, power W).
     pub fn envelope(&self, setting: PowerSettingKind) -> (f64, f64) {
         match setting {

@@ -634,9 +634,61 @@ impl FixedWingPowertrain for SurrogateChain {
                 } else {
                     p_mc / self.prop.omega_for_power(p_mc, v, rho)
                 };
+                // The rated continuous speed caps it too (as the physics chain).
+                let w_mc = self.motor.max_continuous_speed_rad_s();
+                let q = if self.omega_for_torque(q, v, rho, &mut sig) > w_mc {
+                    let (mut lo, mut hi) = (0.0, q);
+                    for _ in 0..50 {
+                        let m = 0.5 * (lo + hi);
+                        if self.omega_for_torque(m, v, rho, &mut sig) > w_mc {
+                            hi = m;
+                        } else {
+                            lo = m;
+                        }
+                    }
+                    lo
+                } else {
+                    q
+                };
                 (q / q_max).clamp(0.0, 1.0)
             }
         }
+    }
+    fn throttle_for_battery_power(
+        &self,
+        battery_power_w: f64,
+        tas_mps: f64,
+        rho_kg_m3: f64,
+    ) -> f64 {
+        if !(battery_power_w > 0.0) {
+            return 0.0;
+        }
+        let (_, v, rho) = Self::sanitize(0.0, tas_mps, rho_kg_m3);
+        let (alt, air) = self.air_for_rho(rho_kg_m3);
+        let power = |thr: f64| {
+            let mut sig = self.condition(thr, v, alt, &air);
+            let op = self.op_point(thr, v, rho, &mut sig);
+            (
+                op.elec.current_a * op.elec.voltage_v,
+                op.depleted || op.power_limited,
+                op.throttle,
+            )
+        };
+        let (p_full, _, thr_full) = power(1.0);
+        if p_full <= battery_power_w {
+            return thr_full;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..50 {
+            let m = 0.5 * (lo + hi);
+            let (pm, limited, _) = power(m);
+            if pm < battery_power_w && !limited {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        0.5 * (lo + hi)
     }
     fn step(&mut self, throttle: f64, tas_mps: f64, air: &AirState, dt_s: f64) -> PowertrainSample {
         self.step_signals(throttle, tas_mps, air, dt_s).0

@@ -316,6 +316,11 @@ pub enum Segment {
         flight_path_deg: Option<f64>,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         power: Option<PowerSetting>,
+        /// Battery-side power held in the climb, kW: the power the cockpit indicates and the
+        /// handbook's climb tables use (e.g. the Velis POH's 48 kW), capped by the motor's
+        /// maximum-continuous envelope.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        power_kw: Option<f64>,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         to: Option<String>,
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -636,6 +641,7 @@ pub(crate) fn validate(loaded: &super::LoadedScene) -> Result<(), super::SceneEr
                     climb_rate_fpm,
                     flight_path_deg,
                     power,
+                    power_kw,
                     to,
                     heading_deg,
                     ..
@@ -643,12 +649,17 @@ pub(crate) fn validate(loaded: &super::LoadedScene) -> Result<(), super::SceneEr
                     in_range(&f("to_alt_ft"), *to_alt_ft, -1000.0, 60_000.0)?;
                     let n = climb_rate_fpm.is_some() as u8
                         + flight_path_deg.is_some() as u8
-                        + power.is_some() as u8;
+                        + power.is_some() as u8
+                        + power_kw.is_some() as u8;
                     if n != 1 {
                         return bad(
                             &f("climb_rate_fpm"),
-                            "give exactly one of climb_rate_fpm, flight_path_deg or power".into(),
+                            "give exactly one of climb_rate_fpm, flight_path_deg, power or power_kw"
+                                .into(),
                         );
+                    }
+                    if let Some(p) = power_kw {
+                        in_range(&f("power_kw"), *p, 1.0, 10_000.0)?;
                     }
                     if let Some(r) = climb_rate_fpm {
                         in_range(&f("climb_rate_fpm"), *r, 1.0, 10_000.0)?;

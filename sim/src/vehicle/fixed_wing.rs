@@ -45,6 +45,10 @@ use std::collections::BTreeMap;
 pub trait FixedWingPowertrain: Propulsion + Send {
     /// Highest throttle allowed at a power setting at this flight condition.
     fn throttle_for(&self, setting: PowerSetting, tas_mps: f64, rho_kg_m3: f64) -> f64;
+    /// Throttle at which the battery delivers this power at its terminals (the cockpit's
+    /// indicated power) now, at this flight condition; capped by what the battery can deliver.
+    fn throttle_for_battery_power(&self, battery_power_w: f64, tas_mps: f64, rho_kg_m3: f64)
+    -> f64;
     /// Advance battery and thermal states by one step at this throttle.
     fn step(&mut self, throttle: f64, tas_mps: f64, air: &AirState, dt_s: f64) -> PowertrainSample;
     /// Energy still extractable at a constant battery power, kWh.
@@ -200,6 +204,10 @@ fn leg_request(
         Profile::Power { setting } => {
             let thr = pt.throttle_for(setting, tas_mps, rho);
             (Longitudinal::Throttle { throttle: thr }, thr.max(mc))
+        }
+        Profile::BatteryPower { w } => {
+            let thr = pt.throttle_for_battery_power(w, tas_mps, rho).min(mc);
+            (Longitudinal::Throttle { throttle: thr }, thr)
         }
     };
     let lateral = match leg.turn {
@@ -488,9 +496,11 @@ impl FixedWingSim {
                 gamma_rad: (mps / tas_cmd).clamp(-0.9, 0.9).asin(),
             },
             Profile::FlightPath { rad } => LongitudinalMode::FlightPath { gamma_rad: rad },
-            Profile::Power { .. } => LongitudinalMode::FixedThrottle {
-                throttle: trim.controls.throttle,
-            },
+            Profile::Power { .. } | Profile::BatteryPower { .. } => {
+                LongitudinalMode::FixedThrottle {
+                    throttle: trim.controls.throttle,
+                }
+            }
         };
         AutopilotTarget {
             tas_mps: tas_cmd,
@@ -842,6 +852,14 @@ impl FixedWingPowertrain for ElectricChain {
                 self.throttle_for_setting(PowerSettingKind::TakeOff, tas_mps, rho_kg_m3)
             }
         }
+    }
+    fn throttle_for_battery_power(
+        &self,
+        battery_power_w: f64,
+        tas_mps: f64,
+        rho_kg_m3: f64,
+    ) -> f64 {
+        ElectricChain::throttle_for_battery_power(self, battery_power_w, tas_mps, rho_kg_m3)
     }
     fn step(&mut self, throttle: f64, tas_mps: f64, air: &AirState, dt_s: f64) -> PowertrainSample {
         let o = ElectricChain::step(self, throttle, tas_mps, air, dt_s);

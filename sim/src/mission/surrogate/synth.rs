@@ -81,6 +81,15 @@ impl FixedWingPowertrain for LoggingChain {
     fn throttle_for(&self, setting: PowerSetting, tas_mps: f64, rho_kg_m3: f64) -> f64 {
         self.inner.throttle_for(setting, tas_mps, rho_kg_m3)
     }
+    fn throttle_for_battery_power(
+        &self,
+        battery_power_w: f64,
+        tas_mps: f64,
+        rho_kg_m3: f64,
+    ) -> f64 {
+        self.inner
+            .throttle_for_battery_power(battery_power_w, tas_mps, rho_kg_m3)
+    }
     fn step(&mut self, throttle: f64, tas_mps: f64, air: &AirState, dt_s: f64) -> PowertrainSample {
         let soc0 = self.inner.battery().soc();
         let t0 = [

@@ -23,6 +23,9 @@ impl FixedWingPowertrain for SimpleChain {
             PowerSetting::Takeoff => 1.0,
         }
     }
+    fn throttle_for_battery_power(&self, battery_power_w: f64, _tas: f64, _rho: f64) -> f64 {
+        (battery_power_w / 60_000.0).clamp(0.0, 1.0)
+    }
     fn step(&mut self, throttle: f64, tas: f64, _air: &AirState, dt_s: f64) -> PowertrainSample {
         let p = throttle * 60_000.0;
         self.soc -= p * dt_s / (22.0 * 3.6e6);

@@ -1,0 +1,174 @@
+//! `voltwake validate-model ASSET [--reference REF] [--report OUT.md] [--fit]`: fly every
+//! published reference condition of an aircraft with the full model, print model against
+//! reference with the error, write the Markdown report with its PNG plots, and exit non-zero
+//! when a row is outside its tolerance (see `voltwake_sim::validation`). `--fit` first runs the
+//! calibration and prints the fitted parameters with the rows they were fitted to (the assets are
+//! not changed; the report then shows the fitted model).
+
+use anyhow::Context;
+use std::path::PathBuf;
+use voltwake_sim::validation::fit::{StageResult, fit_aero, fit_battery, fit_chain};
+use voltwake_sim::validation::plots::write_plots;
+use voltwake_sim::validation::reference::FixedWingReference;
+use voltwake_sim::validation::report::{
+    Report, Status, default_reference_path, evaluate, load_fixed_wing, to_markdown,
+};
+use voltwake_sim::validation::steady::SteadyModel;
+
+#[derive(clap::Args, Debug)]
+pub struct ValidateModelArgs {
+    /// Aircraft asset, e.g. `assets/aircraft/velis_electro.toml`.
+    pub asset: PathBuf,
+    /// Reference file (default: `<asset dir>/<asset stem>/reference_performance.toml`).
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Markdown report to write, with its plots beside it (default:
+    /// `docs/validation/<asset stem>.md`; `-` writes none).
+    #[arg(long)]
+    pub report: Option<String>,
+    /// Calibrate first (chain efficiency, drag polar and propeller, battery) and print the
+    /// fitted parameters; the report shows the fitted model.
+    #[arg(long)]
+    pub fit: bool,
+    /// Nelder–Mead iterations for each fit stage.
+    #[arg(long, default_value_t = 400)]
+    pub fit_iters: u64,
+    /// Print only the summary and the rows outside their tolerance.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Also sweep this scene over ISA −25…+25 °C × SOH 0.7…1.0 (`voltwake sweep`, 11 × 7 runs)
+    /// and show its final-SOC plots in the report (e.g. `scenes/kvny_ktoa.toml`).
+    #[arg(long, value_name = "SCENE")]
+    pub sweep: Option<PathBuf>,
+}
+
+/// The report's sweep: fresh output folder beside the report, plots as (file, caption).
+fn sweep_plots(
+    scene: &std::path::Path,
+    dir: &std::path::Path,
+    stem: &str,
+) -> anyhow::Result<Vec<(String, String)>> {
+    let scene_stem = scene
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    let folder = format!("{stem}_sweep_{scene_stem}");
+    let out = dir.join(&folder);
+    if out.exists() {
+        std::fs::remove_dir_all(&out).with_context(|| format!("clearing {}", out.display()))?;
+    }
+    let vary = [
+        "atmosphere.isa_delta_c=-25:25:11",
+        "aircraft.battery.soh=0.7:1.0:7",
+    ];
+    crate::cmd_sweep::run(&crate::cmd_sweep::SweepArgs {
+        scene: scene.to_path_buf(),
+        vary: vary.iter().map(|s| s.to_string()).collect(),
+        lhs: None,
+        seed: 0,
+        metric: "final_soc".into(),
+        shard: None,
+        threads: None,
+        out: out.clone(),
+        no_plots: false,
+        quiet: true,
+    })?;
+    let mut plots = Vec::new();
+    for var in ["atmosphere.isa_delta_c", "aircraft.battery.soh"] {
+        let name = format!("final_soc_vs_{var}.png");
+        if out.join(&name).exists() {
+            plots.push((
+                format!("{folder}/{name}"),
+                format!("{scene_stem}: final SOC against {var} (sweep of ISA −25…+25 °C × SOH 0.7…1.0; runs.csv beside it)"),
+            ));
+        }
+    }
+    Ok(plots)
+}
+
+fn print_stage(s: &StageResult) {
+    println!(
+        "fit {}: cost {:.4} → {:.4} ({} iterations)",
+        s.stage, s.cost_before, s.cost_after, s.evaluations
+    );
+    for f in &s.fitted {
+        println!(
+            "  {} = {}    # fitted to {}",
+            f.parameter, f.value, f.fitted_to
+        );
+    }
+}
+
+/// Run the validation; returns the report (the caller exits non-zero on failures).
+pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
+    let reference_path = args
+        .reference
+        .clone()
+        .unwrap_or_else(|| default_reference_path(&args.asset));
+    let reference = FixedWingReference::load(&reference_path)?;
+    let (airframe, chain) = load_fixed_wing(&args.asset)?;
+    let mut model = SteadyModel::new(airframe, chain, reference.mass_kg);
+    if args.fit {
+        print_stage(&fit_chain(&mut model, &reference).map_err(anyhow::Error::msg)?);
+        print_stage(&fit_aero(&mut model, &reference, args.fit_iters));
+        print_stage(
+            &fit_battery(&mut model, &reference, args.fit_iters).map_err(anyhow::Error::msg)?,
+        );
+    }
+    let mut report = evaluate(&model, &reference);
+    report.asset = args.asset.clone();
+    report.reference_path = reference_path.clone();
+    println!(
+        "{:<14} {:<62} {:>16} {:>22} {:>10} {:>8}",
+        "group", "condition", "reference", "model", "error", "status"
+    );
+    for r in &report.rows {
+        if args.quiet && r.status != Status::Fail {
+            continue;
+        }
+        println!(
+            "{:<14} {:<62} {:>16} {:>22} {:>10} {:>8}",
+            r.group,
+            r.condition,
+            r.reference,
+            r.model,
+            r.error,
+            r.status.label().trim_matches('*')
+        );
+    }
+    println!(
+        "{}: {} rows pass, {} fail, {} disagree (known, with cause), {} for information",
+        report.aircraft,
+        report.count(Status::Pass),
+        report.count(Status::Fail),
+        report.count(Status::Disagrees),
+        report.count(Status::Info)
+    );
+    let stem = args
+        .asset
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "model".into());
+    let out = match args.report.as_deref() {
+        Some("-") => None,
+        Some(p) => Some(PathBuf::from(p)),
+        None => Some(PathBuf::from("docs/validation").join(format!("{stem}.md"))),
+    };
+    if let Some(md) = out {
+        let dir = md
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let mut plots = write_plots(&report, dir, &stem).map_err(anyhow::Error::msg)?;
+        if let Some(scene) = &args.sweep {
+            plots.extend(sweep_plots(scene, dir, &stem)?);
+        }
+        let sources: Vec<(String, String)> = reference.sources.clone().into_iter().collect();
+        let text = to_markdown(&report, &plots, &sources);
+        voltwake_sim::assets::write_atomic(&md, text.as_bytes())
+            .with_context(|| format!("writing {}", md.display()))?;
+        println!("wrote {} and {} plots", md.display(), plots.len());
+    }
+    Ok(report)
+}

@@ -1,0 +1,131 @@
+//! `voltwake validate-model` as CI runs it: the Velis model against its published reference
+//! data (`assets/aircraft/velis_electro/reference_performance.toml`, sources cited there: the
+//! POH climb, level-flight and per-phase tables, the TCDS take-off rating, the BMS energy per
+//! 100 % SOC). Every gated row must be inside its tolerance; the report and its plots are
+//! written; a reference row that the model cannot meet makes the command fail.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn voltwake(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_voltwake"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("voltwake runs")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+#[test]
+fn velis_model_is_inside_every_published_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("velis.md");
+    let o = voltwake(
+        &[
+            "validate-model",
+            "assets/aircraft/velis_electro.toml",
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        &repo(),
+    );
+    let out = text(&o);
+    assert!(o.status.success(), "validation failed:\n{out}");
+    assert!(out.contains(" 0 fail"), "{out}");
+    let md = std::fs::read_to_string(&report).unwrap();
+    // Every group of the reference file is in the report, with the plots beside it.
+    for group in [
+        "## climb",
+        "## level flight",
+        "## glide",
+        "## chain",
+        "## phase %SOC",
+        "## battery",
+        "## thermal",
+    ] {
+        assert!(md.contains(group), "report lacks {group}");
+    }
+    for png in [
+        "velis_electro_climb.png",
+        "velis_electro_level.png",
+        "velis_electro_phases.png",
+    ] {
+        let bytes = std::fs::read(dir.path().join(png)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{png} is not a PNG");
+    }
+}
+
+#[test]
+fn a_row_outside_its_tolerance_fails_the_command() {
+    // The same reference with the climb table's sea-level ISA rate doubled: the model cannot
+    // meet it, the command must say so and exit non-zero.
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo().join("assets/aircraft/velis_electro/reference_performance.toml");
+    let body = std::fs::read_to_string(&src).unwrap();
+    let needle = "rate_fpm = [683.0, 658.0, 647.0,";
+    assert!(
+        body.contains(needle),
+        "the reference file changed: update this test"
+    );
+    let bad = body.replace(needle, "rate_fpm = [683.0, 658.0, 1294.0,");
+    let reference = dir.path().join("reference.toml");
+    std::fs::write(&reference, bad).unwrap();
+    let o = voltwake(
+        &[
+            "validate-model",
+            "assets/aircraft/velis_electro.toml",
+            "--reference",
+            reference.to_str().unwrap(),
+            "--report",
+            "-",
+            "--quiet",
+        ],
+        &repo(),
+    );
+    let out = text(&o);
+    assert!(!o.status.success(), "{out}");
+    assert!(
+        out.contains("1294 fpm"),
+        "the failing row is not shown:\n{out}"
+    );
+    assert!(out.contains("outside their tolerance"), "{out}");
+}
+
+#[test]
+fn a_bad_reference_file_names_the_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo().join("assets/aircraft/velis_electro/reference_performance.toml");
+    let body = std::fs::read_to_string(&src).unwrap();
+    let bad = body.replacen("source = \"poh_a\"", "source = \"no_such_source\"", 1);
+    let reference = dir.path().join("reference.toml");
+    std::fs::write(&reference, bad).unwrap();
+    let o = voltwake(
+        &[
+            "validate-model",
+            "assets/aircraft/velis_electro.toml",
+            "--reference",
+            reference.to_str().unwrap(),
+            "--report",
+            "-",
+        ],
+        &repo(),
+    );
+    let out = text(&o);
+    assert!(!o.status.success());
+    assert!(
+        out.contains("reference.toml") && out.contains("climb.source"),
+        "{out}"
+    );
+    assert!(out.contains("no_such_source"), "{out}");
+}
