@@ -26,7 +26,7 @@ enum Command {
     Validate(cmd_validate::ValidateArgs),
     /// Run every scene with stored expectations and compare its metrics (regression check).
     Check(cmd_check::CheckArgs),
-    /// Benchmark the default mission (real-time factor, .rrd write time).
+    /// Benchmark the default mission (real-time factor, .rrd write time; or --vs-jsbsim).
     Bench(cmd_bench::BenchArgs),
     /// Parameter sweep (grid or Latin hypercube) of a scene, in parallel: runs.csv, summary, plots.
     Sweep(cmd_sweep::SweepArgs),
