@@ -351,6 +351,7 @@ pub mod vs_jsbsim {
         let worst = round_ratio.iter().copied().fold(f64::INFINITY, f64::min);
         let meets = ratio >= TARGET_RATIO;
         let last = ours.last().expect("at least one round");
+        // Mean step (the scene's last tick may be shorter than the others).
         let step_s = last.sim_time_s / last.ticks as f64;
         let p0 = &peer[0];
         let peer_dt = p0["dt_s"].as_f64().unwrap_or(f64::NAN);
@@ -430,7 +431,7 @@ pub mod vs_jsbsim {
                 "outcome": last.outcome,
                 "sim_time_s": last.sim_time_s,
                 "ticks": last.ticks,
-                "step_s": step_s,
+                "mean_step_s": step_s,
                 "repeat_per_round": args.repeat.max(1),
                 "us_per_sim_s": o_s,
                 "us_per_tick": o_tick,

@@ -144,7 +144,7 @@ fn bench_vs_jsbsim_prints_and_writes_a_positive_ratio() {
     assert_eq!(v["target_ratio"], 13.0);
     assert!(v["voltwake"]["us_per_sim_s"].as_f64().unwrap() > 0.0);
     assert!(
-        (v["voltwake"]["step_s"].as_f64().unwrap() - 0.05).abs() < 1e-9,
+        (v["voltwake"]["mean_step_s"].as_f64().unwrap() - 0.05).abs() < 1e-3,
         "{v}"
     );
     assert!(v["jsbsim"]["us_per_sim_s"].as_f64().unwrap() > 0.0);
