@@ -15,7 +15,7 @@ if ! "$venv/bin/rerun" --version 2>/dev/null | grep -q "$RERUN_VERSION"; then
   echo "installing the Rerun viewer (rerun-sdk==$RERUN_VERSION) into $venv"
   "$venv/bin/python" -m pip install --quiet "rerun-sdk==$RERUN_VERSION"
 fi
-if [ "${VOLTWAKE_SKIP_PEERS:-0}" != 1 ] && ! "$venv/bin/python" -c "import progpy" 2>/dev/null; then
+if [ "${VOLTWAKE_SKIP_PEERS:-0}" != 1 ] && ! "$venv/bin/python" -c "import progpy, jsbsim" 2>/dev/null; then
   echo "installing peer tools for the tests (tests/python/requirements.txt) into $venv"
   "$venv/bin/python" -m pip install --quiet -r "$root/tests/python/requirements.txt"
 fi

@@ -158,6 +158,8 @@ pub struct FixedWingSim {
     max_time_s: f64,
     t_s: f64,
     distance_m: f64,
+    /// Energy delivered at the battery terminals so far, J.
+    battery_energy_j: f64,
     initial_soc: f64,
     buildings: Vec<BoxShape>,
     leg_trims: Vec<Option<TrimPoint>>,
@@ -349,6 +351,7 @@ impl FixedWingSim {
             max_time_s,
             t_s: 0.0,
             distance_m: 0.0,
+            battery_energy_j: 0.0,
             initial_soc,
             buildings,
         };
@@ -513,6 +516,32 @@ impl FixedWingSim {
     fn limits(&self) -> Vec<(String, f64)> {
         self.powertrain.limits()
     }
+
+    /// How far the route still went when the energy ran out, and the energy that would have
+    /// taken at the consumption of the flight so far (battery energy per ground distance): the
+    /// ", N km short of FIX, ≈ E kWh more needed" part of an energy-exhausted outcome.
+    fn shortfall(&self) -> String {
+        let Some(dest) = self.plan.legs.iter().rev().find_map(|l| match l.steer {
+            crate::mission::route::Steer::Fix(f) => Some(f),
+            _ => None,
+        }) else {
+            return String::new();
+        };
+        let (_, d_m) =
+            self.plan
+                .bearing_distance_to(dest, self.state.pos_ned_m.y, self.state.pos_ned_m.x);
+        if self.distance_m < 1000.0 {
+            return String::new();
+        }
+        let per_km = self.battery_energy_j / 3.6e6 / (self.distance_m / 1000.0);
+        format!(
+            ", {:.1} km short of {} (≈ {:.1} kWh more at the {:.3} kWh/km flown so far)",
+            d_m / 1000.0,
+            self.plan.fixes[dest].name,
+            per_km * d_m / 1000.0,
+            per_km
+        )
+    }
 }
 
 impl Simulation for FixedWingSim {
@@ -560,6 +589,7 @@ impl Simulation for FixedWingSim {
         // 4. powertrain
         let tas = self.state.tas_mps();
         self.sample = self.powertrain.step(c.throttle, tas, &air, dt);
+        self.battery_energy_j += self.sample.battery_power_w * dt;
         // Power-limited and no longer holding the segment's airspeed: the battery cannot fly it.
         // (Limited at full power while the airspeed holds, e.g. a cold or aged pack at take-off,
         // only flies a shallower climb.)
@@ -642,10 +672,11 @@ impl Simulation for FixedWingSim {
                 t_s: t_end,
                 what: format!(
                     "the battery could not deliver the power to hold the segment's airspeed for \
-                     {POWER_LIMITED_END_S:.0} s (delivering {:.1} kW at {:.0} V, SOC {:.1} %) in route.segments[{seg}]",
+                     {POWER_LIMITED_END_S:.0} s (delivering {:.1} kW at {:.0} V, SOC {:.1} %) in route.segments[{seg}]{}",
                     self.sample.battery_power_w / 1000.0,
                     self.sample.battery_voltage_v,
                     self.sample.soc * 100.0,
+                    self.shortfall(),
                 ),
             });
         }
