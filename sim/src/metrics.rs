@@ -3,6 +3,7 @@
 //! recorded series. Vehicle-specific metrics are added beside these keys.
 
 use crate::recorder::memory::Series;
+use crate::vehicle::terrain_view::CoverageShare;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -26,8 +27,17 @@ pub struct CommonMetrics {
     pub energy_used_kwh: f64,
     /// Minimum height above terrain along the flown path, m (`null` when no terrain data covered it).
     pub min_agl_m: Option<f64>,
+    /// Resolution of the terrain source under that minimum (`1″`, `3″`, `30″`, ...).
+    pub min_agl_resolution: Option<String>,
+    /// Set when the minimum came from a coarse grid (e.g. 30″), which reads ridges low.
+    pub min_agl_warning: Option<String>,
     /// Fraction of the flown path (by length) over terrain with data, 0–1.
     pub terrain_coverage: f64,
+    /// `terrain_coverage` split by source resolution, finest first (fractions of the path
+    /// length; they add up to `terrain_coverage`).
+    pub terrain_coverage_by_resolution: Vec<CoverageShare>,
+    /// Fraction of the flown path (by length) that could not be checked, 0–1.
+    pub terrain_unchecked_fraction: f64,
     /// Peak temperatures by component, °C.
     pub max_temp_c: BTreeMap<String, f64>,
     pub limit_exceedances: Vec<LimitExceedance>,

@@ -386,23 +386,21 @@ fn utm_world_file_agrees_with_its_geotiff_tags() {
 fn void_file_has_192_voids_and_large_voids_stay_no_data() {
     let dir = shared_or_skip!();
     let path = dir.join("test/N37W123_raw_with_voids.hgt");
-    let raw = Source::load(
-        &path,
-        &LoadOptions {
-            fill_voids_max_dist_cells: 0,
-            ..LoadOptions::default()
-        },
-    )
-    .unwrap();
+    // By default voids are no data, never heights.
+    let raw = Source::load(&path, &LoadOptions::default()).unwrap();
     assert_eq!(raw.info().void_cells, 192);
     assert_eq!(raw.nodata_cells(), 192);
     // One of them: row 64, column 735 (3″ grid from 38° N, 123° W).
     let (lat, lon) = (38.0 - 64.0 / 1200.0, -123.0 + 735.0 / 1200.0);
     assert_eq!(raw.height_msl_m(lat, lon), None);
-    // By default every void here is within 2 cells of data, so all 192 are filled; the fills
-    // track the independently void-filled Viewfinder tile of the same area (different source
-    // processing, so metres apart, not equal).
-    let filled = Source::load(&path, &LoadOptions::default()).unwrap();
+    // Filling on request (3 cells, for a single source): every void here is within 2 cells of
+    // data, so all 192 are filled; the fills track the independently void-filled Viewfinder
+    // tile of the same area (different source processing, so metres apart, not equal).
+    let fill3 = LoadOptions {
+        fill_voids_max_dist_cells: 3,
+        ..LoadOptions::default()
+    };
+    let filled = Source::load(&path, &fill3).unwrap();
     assert_eq!(
         (filled.info().filled_cells, filled.nodata_cells()),
         (192, 0)
@@ -435,7 +433,7 @@ fn void_file_has_192_voids_and_large_voids_stay_no_data() {
     }
     let big = tmp.path().join("N37W123.hgt");
     std::fs::write(&big, &b).unwrap();
-    let s = Source::load(&big, &LoadOptions::default()).unwrap();
+    let s = Source::load(&big, &fill3).unwrap();
     assert_eq!(
         (s.info().void_cells, s.info().filled_cells, s.nodata_cells()),
         (592, 192, 400)

@@ -8,6 +8,13 @@
 //! checked when all four nodes of its cell have data; `checked_fraction` is the checked share of
 //! the 3-D path length.
 //!
+//! Coverage by resolution: each checked piece is credited to its cell's resolution — the
+//! coarsest of the sources its four nodes were read from (a cell is only as good as its
+//! coarsest node) — so [`ClearanceReport::checked_by_resolution`] splits the checked length
+//! (3-D path length, like `checked_fraction`) by source resolution, finest first, and the
+//! minimum clearance carries the resolution of the cell it lies over
+//! ([`ClearanceReport::min_agl_resolution`]).
+//!
 //! The first impact is the first point where the path is below the height field's triangulated
 //! surface: a crossing found by parry3d ray casts of each segment against the field's triangles
 //! (those of each piece's cell and its eight neighbours, so a path running exactly along a grid
@@ -19,7 +26,8 @@ use parry3d::math::Vector;
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::Triangle;
 
-use super::local::{LocalTerrain, plane_y_at, triangle_normal_enu};
+use super::local::{LocalTerrain, UNKNOWN_RESOLUTION, plane_y_at, triangle_normal_enu};
+use super::mosaic::Resolution;
 
 /// The first point where a path goes below the terrain's height field.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,8 +48,20 @@ pub struct Impact {
     pub started_below: bool,
 }
 
-/// Clearance of a path over terrain.
+/// The part of a path checked against one source resolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResolutionCoverage {
+    /// `None`: the grid did not say which source its nodes came from
+    /// ([`LocalTerrain::from_grid`] without [`LocalTerrain::with_resolutions`]).
+    pub resolution: Option<Resolution>,
+    /// Path length (3-D) checked against it, m.
+    pub length_m: f64,
+    /// Share of the whole path length, 0–1.
+    pub fraction: f64,
+}
+
+/// Clearance of a path over terrain.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ClearanceReport {
     /// Minimum height above the bilinear terrain, m, over the parts with data.
     pub min_agl_m: Option<f64>,
@@ -50,12 +70,34 @@ pub struct ClearanceReport {
     pub min_agl_index: Option<usize>,
     /// Where the minimum occurs, ENU (east, north, alt MSL), m.
     pub min_agl_point_enu_m: Option<[f64; 3]>,
+    /// Resolution of the terrain under the minimum (its cell's coarsest source); `None` when
+    /// there is no minimum or the grid does not know. If [`Resolution::is_coarse`], the margin
+    /// is optimistic: a coarse grid reads ridges low.
+    pub min_agl_resolution: Option<Resolution>,
     /// Share (0–1) of the path length over terrain with data. For a path of zero length: 1 if
     /// every point has data, else 0.
     pub checked_fraction: f64,
     pub checked_length_m: f64,
     pub total_length_m: f64,
+    /// The checked part split by source resolution, finest first (shares of the whole path
+    /// length; they add up to `checked_fraction`). Empty when nothing was checked.
+    pub checked_by_resolution: Vec<ResolutionCoverage>,
     pub first_impact: Option<Impact>,
+}
+
+impl ClearanceReport {
+    /// Share (0–1) of the path that could not be checked (no terrain data).
+    pub fn unchecked_fraction(&self) -> f64 {
+        (1.0 - self.checked_fraction).clamp(0.0, 1.0)
+    }
+    /// Share (0–1) of the path checked against a coarse grid ([`Resolution::is_coarse`]).
+    pub fn coarse_fraction(&self) -> f64 {
+        self.checked_by_resolution
+            .iter()
+            .filter(|c| c.resolution.is_some_and(|r| r.is_coarse()))
+            .map(|c| c.fraction)
+            .sum()
+    }
 }
 
 /// A piece of a segment: parameters and the cell (with data) it lies over.
@@ -84,33 +126,62 @@ impl LocalTerrain {
             min_agl_m: None,
             min_agl_index: None,
             min_agl_point_enu_m: None,
+            min_agl_resolution: None,
             checked_fraction: 0.0,
             checked_length_m: 0.0,
             total_length_m: 0.0,
+            checked_by_resolution: Vec::new(),
             first_impact: None,
         };
+        // Checked length per resolution class (index into `self.resolutions()`; the last slot
+        // is the unknown class).
+        let n_res = self.resolutions().len();
+        let slot = |k: u8| {
+            if k == UNKNOWN_RESOLUTION {
+                n_res
+            } else {
+                k as usize
+            }
+        };
+        let mut len_by_class = vec![0.0f64; n_res + 1];
+        let mut min_class: Option<u8> = None;
         let tol = if ground_tolerance_m.is_finite() {
             ground_tolerance_m.max(0.0)
         } else {
             0.0
         };
-        let consider = |rep: &mut ClearanceReport, agl: f64, idx: usize, p: [f64; 3]| {
+        let consider = |rep: &mut ClearanceReport,
+                        min_class: &mut Option<u8>,
+                        class: u8,
+                        agl: f64,
+                        idx: usize,
+                        p: [f64; 3]| {
             if rep.min_agl_m.is_none_or(|m| agl < m) {
                 rep.min_agl_m = Some(agl);
                 rep.min_agl_index = Some(idx);
                 rep.min_agl_point_enu_m = Some(p);
+                *min_class = Some(class);
             }
+        };
+        // The class of the cell under a point (for a path without length).
+        let class_at = |p: [f64; 3]| {
+            let (fx, fy) = self.frac(p[0], p[1]);
+            self.cell_of(fx, fy)
+                .map_or(UNKNOWN_RESOLUTION, |(c, r)| self.cell_resolution_class(c, r))
         };
         if path_enu_m.len() == 1 {
             let p = path_enu_m[0];
             if let Some(agl) = self.agl_m(p) {
-                consider(&mut rep, agl, 0, p);
+                let class = class_at(p);
+                consider(&mut rep, &mut min_class, class, agl, 0, p);
                 rep.checked_fraction = 1.0;
+                len_by_class[slot(class)] = 1.0;
                 let (fx, fy) = self.frac(p[0], p[1]);
                 if let Some((c, r)) = self.cell_of(fx, fy) {
                     rep.first_impact = self.below_in_cell(c, r, p, 0, 0.0, 0.0, tol);
                 }
             }
+            self.finish_by_resolution(&mut rep, &len_by_class, 1.0, min_class);
             return rep;
         }
         let mut breaks: Vec<f64> = Vec::new();
@@ -150,7 +221,9 @@ impl LocalTerrain {
                 let Some((c, r)) = pc.cell else { continue };
                 let (t0, t1) = (pc.t0, pc.t1);
                 let tm = 0.5 * (t0 + t1);
+                let class = self.cell_resolution_class(c, r);
                 rep.checked_length_m += (t1 - t0) * len;
+                len_by_class[slot(class)] += (t1 - t0) * len;
                 // AGL along the piece is a quadratic in t: ends and vertex.
                 let agl = |t: f64| {
                     let p = at(t);
@@ -159,15 +232,15 @@ impl LocalTerrain {
                 };
                 let (f0, fm, f1) = (agl(t0), agl(tm), agl(t1));
                 let idx_at = |t: f64| if t >= 1.0 { k + 1 } else { k };
-                consider(&mut rep, f0, idx_at(t0), at(t0));
-                consider(&mut rep, f1, idx_at(t1), at(t1));
+                consider(&mut rep, &mut min_class, class, f0, idx_at(t0), at(t0));
+                consider(&mut rep, &mut min_class, class, f1, idx_at(t1), at(t1));
                 let qa = 2.0 * f0 - 4.0 * fm + 2.0 * f1;
                 let qb = -3.0 * f0 + 4.0 * fm - f1;
                 if qa > 0.0 {
                     let s = -qb / (2.0 * qa);
                     if s > 0.0 && s < 1.0 {
                         let t = t0 + s * (t1 - t0);
-                        consider(&mut rep, agl(t), k, at(t));
+                        consider(&mut rep, &mut min_class, class, agl(t), k, at(t));
                     }
                 }
             }
@@ -182,11 +255,39 @@ impl LocalTerrain {
         rep.checked_fraction = if along_m > 0.0 {
             (rep.checked_length_m / along_m).clamp(0.0, 1.0)
         } else if all_points_have_data {
+            // No length: every point has data; credit the first point's resolution.
+            len_by_class[slot(class_at(path_enu_m[0]))] = 1.0;
             1.0
         } else {
             0.0
         };
+        let denom = if along_m > 0.0 { along_m } else { 1.0 };
+        self.finish_by_resolution(&mut rep, &len_by_class, denom, min_class);
         rep
+    }
+
+    /// Fill the report's per-resolution shares (`len_by_class` over `denom`) and the
+    /// resolution under its minimum.
+    fn finish_by_resolution(
+        &self,
+        rep: &mut ClearanceReport,
+        len_by_class: &[f64],
+        denom: f64,
+        min_class: Option<u8>,
+    ) {
+        let res = self.resolutions();
+        rep.checked_by_resolution = len_by_class
+            .iter()
+            .enumerate()
+            .filter(|&(_, &l)| l > 0.0)
+            .map(|(k, &l)| ResolutionCoverage {
+                resolution: res.get(k).copied(),
+                // A path without length has none to split: its share only.
+                length_m: if rep.total_length_m > 0.0 { l } else { 0.0 },
+                fraction: (l / denom).clamp(0.0, 1.0),
+            })
+            .collect();
+        rep.min_agl_resolution = min_class.and_then(|k| res.get(k as usize).copied());
     }
 
     /// Sorted parameters in [0, 1] where segment a→b crosses grid lines, with 0 and 1.

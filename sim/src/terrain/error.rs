@@ -30,6 +30,8 @@ pub enum TerrainError {
     MissingGeoreference { path: PathBuf, detail: String },
     #[error("terrain file {path}: malformed: {detail}")]
     Malformed { path: PathBuf, detail: String },
+    #[error("terrain mosaic: {detail}")]
+    Mosaic { detail: String },
     #[error("local terrain grid: {detail}")]
     Grid { detail: String },
 }

@@ -8,12 +8,16 @@ use parry3d::utils::Array2;
 use rayon::prelude::*;
 
 use super::error::TerrainError;
-use super::mosaic::Terrain;
+use super::mosaic::{Resolution, Terrain};
 use crate::frames::LocalFrame;
 
 /// Default cell budget of a local grid (16 M nodes ≈ 64 MB of heights plus the height field's
 /// own copy): e.g. 120 km × 120 km at 30 m.
 pub const DEFAULT_MAX_CELLS: usize = 16_000_000;
+
+/// Node class of a node whose source resolution is not known (no data, or a grid given
+/// directly without resolutions).
+pub(crate) const UNKNOWN_RESOLUTION: u8 = u8::MAX;
 
 /// Heights (m MSL) on a regular grid in a local frame: node (`col`, `row`) is at
 /// east = `east0_m + col·spacing_m`, north = `north0_m + row·spacing_m` (row 0 is the south
@@ -29,6 +33,11 @@ pub struct LocalTerrain {
     ny: usize,
     heights_m: Vec<f32>,
     nodata_nodes: usize,
+    /// Per node: index into `resolutions` of the source it was read from
+    /// ([`UNKNOWN_RESOLUTION`] where unknown or no data).
+    node_resolution: Vec<u8>,
+    /// Distinct source resolutions, finest first.
+    resolutions: Vec<Resolution>,
     field: HeightField,
     /// ENU position (east, north, alt MSL) of the height field's local origin.
     field_origin_enu_m: [f64; 3],
@@ -44,6 +53,7 @@ impl std::fmt::Debug for LocalTerrain {
             .field("spacing_m", &self.spacing_m)
             .field("size", &(self.nx, self.ny))
             .field("nodata_nodes", &self.nodata_nodes)
+            .field("resolutions", &self.resolutions)
             .field("min_max_m", &self.min_max_m())
             .finish_non_exhaustive()
     }
@@ -81,17 +91,93 @@ impl LocalTerrain {
     ) -> Result<Self, TerrainError> {
         let (nx, ny) = grid_size(east_range_m, north_range_m, spacing_m, max_cells)?;
         let (e0, n0) = (east_range_m.0, north_range_m.0);
+        // Distinct resolutions of the sources (already finest first) and each source's class.
+        let mut resolutions: Vec<Resolution> = Vec::new();
+        let mut class_of_source: Vec<u8> = Vec::new();
+        for s in terrain.sources() {
+            let r = s.resolution();
+            let k = match resolutions.iter().position(|q| q.key() == r.key()) {
+                Some(k) => k,
+                None => {
+                    resolutions.push(r);
+                    resolutions.len() - 1
+                }
+            };
+            class_of_source.push(u8::try_from(k).unwrap_or(UNKNOWN_RESOLUTION));
+        }
         let mut heights = vec![f32::NAN; nx * ny];
-        heights.par_chunks_mut(nx).enumerate().for_each(|(r, row)| {
-            let north = n0 + r as f64 * spacing_m;
-            for (c, h) in row.iter_mut().enumerate() {
-                let (lat, lon) = frame.latlon_from_en(e0 + c as f64 * spacing_m, north);
-                if let Some(v) = terrain.height_msl_m(lat, lon) {
-                    *h = v as f32;
+        let mut classes = vec![UNKNOWN_RESOLUTION; nx * ny];
+        heights
+            .par_chunks_mut(nx)
+            .zip(classes.par_chunks_mut(nx))
+            .enumerate()
+            .for_each(|(r, (row, class_row))| {
+                let north = n0 + r as f64 * spacing_m;
+                for (c, (h, k)) in row.iter_mut().zip(class_row.iter_mut()).enumerate() {
+                    let (lat, lon) = frame.latlon_from_en(e0 + c as f64 * spacing_m, north);
+                    if let Some((v, i)) = terrain.sample(lat, lon) {
+                        *h = v as f32;
+                        *k = class_of_source[i];
+                    }
+                }
+            });
+        Self::from_grid(*frame, (e0, n0), spacing_m, nx, ny, heights)?
+            .with_resolutions(resolutions, classes)
+    }
+
+    /// Attach, per node, the resolution of the source its height came from: `resolutions`
+    /// (distinct, finest first) and `node_resolution` (row-major like the heights, an index into
+    /// `resolutions`, or 255 for unknown). [`LocalTerrain::build`] does this itself; this is for
+    /// grids given directly.
+    pub fn with_resolutions(
+        mut self,
+        mut resolutions: Vec<Resolution>,
+        mut node_resolution: Vec<u8>,
+    ) -> Result<Self, TerrainError> {
+        if node_resolution.len() != self.nx * self.ny {
+            return Err(TerrainError::Grid {
+                detail: format!(
+                    "{} node resolutions for a {}×{} grid",
+                    node_resolution.len(),
+                    self.nx,
+                    self.ny
+                ),
+            });
+        }
+        if resolutions.len() >= UNKNOWN_RESOLUTION as usize {
+            return Err(TerrainError::Grid {
+                detail: format!("{} resolutions (at most 254)", resolutions.len()),
+            });
+        }
+        if let Some(bad) = node_resolution
+            .iter()
+            .find(|&&k| k != UNKNOWN_RESOLUTION && k as usize >= resolutions.len())
+        {
+            return Err(TerrainError::Grid {
+                detail: format!(
+                    "node resolution index {bad} with {} resolutions",
+                    resolutions.len()
+                ),
+            });
+        }
+        // Keep them finest first (reports list them in this order).
+        let mut order: Vec<usize> = (0..resolutions.len()).collect();
+        order.sort_by_key(|&i| resolutions[i].key());
+        if order.iter().enumerate().any(|(a, &b)| a != b) {
+            let mut remap = vec![0u8; resolutions.len()];
+            for (new, &old) in order.iter().enumerate() {
+                remap[old] = new as u8;
+            }
+            for k in &mut node_resolution {
+                if *k != UNKNOWN_RESOLUTION {
+                    *k = remap[*k as usize];
                 }
             }
-        });
-        Self::from_grid(*frame, (e0, n0), spacing_m, nx, ny, heights)
+            resolutions = order.iter().map(|&i| resolutions[i]).collect();
+        }
+        self.resolutions = resolutions;
+        self.node_resolution = node_resolution;
+        Ok(self)
     }
 
     /// A local terrain from a grid given directly (row-major, row 0 south, NaN = no data):
@@ -133,6 +219,8 @@ impl LocalTerrain {
             ny,
             heights_m,
             nodata_nodes,
+            node_resolution: vec![UNKNOWN_RESOLUTION; nx * ny],
+            resolutions: Vec::new(),
             field,
             field_origin_enu_m,
         })
@@ -165,6 +253,39 @@ impl LocalTerrain {
     /// Row-major node heights, row 0 south (NaN = no data).
     pub fn heights_m(&self) -> &[f32] {
         &self.heights_m
+    }
+    /// The distinct resolutions of the sources the nodes were read from, finest first (empty for
+    /// a grid given directly without them).
+    pub fn resolutions(&self) -> &[Resolution] {
+        &self.resolutions
+    }
+    /// Resolution of the source node (`col`, `row`) was read from; `None` off the grid, without
+    /// data, or unknown.
+    pub fn node_resolution(&self, col: usize, row: usize) -> Option<Resolution> {
+        if col >= self.nx || row >= self.ny {
+            return None;
+        }
+        self.resolutions
+            .get(self.node_resolution[row * self.nx + col] as usize)
+            .copied()
+    }
+    /// Resolution class of cell (`c`, `r`): the coarsest of its four nodes' (a cell is only as
+    /// good as its coarsest node); [`UNKNOWN_RESOLUTION`] if any node's is unknown.
+    #[inline]
+    pub(crate) fn cell_resolution_class(&self, c: usize, r: usize) -> u8 {
+        let i = r * self.nx + c;
+        let k = &self.node_resolution;
+        // Classes are finest first, so the coarsest is the largest index (unknown = 255 wins).
+        k[i].max(k[i + 1]).max(k[i + self.nx]).max(k[i + self.nx + 1])
+    }
+    /// Resolution of the terrain under a local point (the coarsest of its cell's nodes); `None`
+    /// off the grid or where unknown.
+    pub fn resolution_at(&self, east_m: f64, north_m: f64) -> Option<Resolution> {
+        let (fx, fy) = self.frac(east_m, north_m);
+        let (c, r) = self.cell_of(fx, fy)?;
+        self.resolutions
+            .get(self.cell_resolution_class(c, r) as usize)
+            .copied()
     }
     /// Number of nodes without data.
     pub fn nodata_nodes(&self) -> usize {

@@ -34,13 +34,23 @@
 //! # No-data rules (heights are never invented)
 //! * No data: the GDAL_NODATA (42113) value, −32768 in int16 (SRTM voids), NaN/∞, and values
 //!   outside [`raster::PLAUSIBLE_HEIGHT_M`] (−11,000 to 9,000 m).
-//! * Small voids are filled: an 8-connected void region is filled only if *every* cell of it is
-//!   within [`LoadOptions::fill_voids_max_dist_cells`] (default 3) cells (Chebyshev) of data; each
-//!   cell gets the inverse-distance-squared mean of the data cells in its (2·3+1)² window. Larger
-//!   regions stay no data as a whole. Counts are reported per source ([`SourceInfo`]).
+//! * Voids are no data, never heights: nothing is filled by default. [`Raster::fill_voids`]
+//!   (inverse-distance fill of void regions within [`LoadOptions::fill_voids_max_dist_cells`]
+//!   cells of data) remains for looking at one source alone; a mosaic of several files refuses
+//!   it. Void counts are reported per source ([`SourceInfo`]).
 //! * A bilinear query returns `None` if a sample carrying weight is no data, and outside every
-//!   footprint. In a [`Terrain`] mosaic the first source that covers a point *and has data there*
-//!   answers; none → `None`.
+//!   footprint.
+//!
+//! # Mosaics across resolutions
+//! A [`Terrain`] keeps its sources sorted by [`Resolution`] (sample spacing), finest first,
+//! whatever order a scene lists them in (equal spacings keep the listed order). At each point
+//! the finest source that covers it *and has data there* answers ([`Terrain::sample`] also
+//! says which); a void or the edge of a fine tile falls through to the next, coarser source;
+//! none → `None`. [`LocalTerrain`] keeps, per node, the resolution it was read from, and every
+//! [`ClearanceReport`] gives the share of the path checked against each resolution
+//! ([`ResolutionCoverage`]) and the resolution under its minimum clearance. A grid coarser than
+//! [`COARSE_CELL_M`] (e.g. GMTED2010's 30″) reads ridges low: reports say so
+//! ([`COARSE_GRID_WARNING`]) next to a margin that came from one.
 //! * [`LocalTerrain`] keeps NaN nodes; cells touching one are removed from its parry3d height
 //!   field, so no-data is never ground; clearance reports say how much of a path had data.
 //!
@@ -85,9 +95,12 @@ mod tests_local;
 #[cfg(test)]
 pub(crate) mod tiff_builder;
 
-pub use clearance::{ClearanceReport, Impact};
+pub use clearance::{ClearanceReport, Impact, ResolutionCoverage};
 pub use error::TerrainError;
 pub use local::LocalTerrain;
 pub use mesh::{HillshadeOptions, hillshade_value, hypsometric_rgb};
-pub use mosaic::{GeoBounds, LoadOptions, Source, SourceFormat, SourceInfo, Terrain};
+pub use mosaic::{
+    COARSE_CELL_M, COARSE_GRID_WARNING, GeoBounds, LoadOptions, Resolution, Source, SourceFormat,
+    SourceInfo, Terrain,
+};
 pub use raster::{Crs, Raster, RasterType};

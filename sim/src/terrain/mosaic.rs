@@ -1,4 +1,5 @@
-//! [`Terrain`]: an ordered mosaic of height sources; the first source with data at a point wins.
+//! [`Terrain`]: a mosaic of height sources; at each point the finest source (smallest sample
+//! spacing) with data there wins, whatever the order the sources were listed in.
 
 use std::path::{Path, PathBuf};
 
@@ -13,7 +14,10 @@ pub struct LoadOptions {
     /// any sample is read. The default (40 M) holds three 1″ tiles' worth of samples.
     pub max_cells: u64,
     /// Void regions whose every cell is within this many cells (Chebyshev) of data are filled by
-    /// inverse-distance weighting; regions reaching farther stay no data. 0 disables filling.
+    /// inverse-distance weighting; regions reaching farther stay no data. 0 (the default)
+    /// disables filling: voids are no data, never heights. Filling is for looking at a single
+    /// source on its own; a [`Terrain`] of several sources refuses it ([`Terrain::load_with`]),
+    /// because a filled void would hide the coarser source's real data under it.
     pub fill_voids_max_dist_cells: usize,
 }
 
@@ -21,8 +25,66 @@ impl Default for LoadOptions {
     fn default() -> Self {
         Self {
             max_cells: 40_000_000,
-            fill_voids_max_dist_cells: 3,
+            fill_voids_max_dist_cells: 0,
         }
+    }
+}
+
+/// Sample spacing above which a grid is *coarse*: its cells are wider than the ridges and
+/// summits of the terrain they smooth, so it reads them low (GMTED2010 at 30″ ≈ 925 m reads
+/// peaks 100–260 m low in southern California). A clearance margin computed on a coarse grid
+/// is flagged ([`COARSE_GRID_WARNING`]). 3″ (≈ 93 m) is not coarse; 30″ is.
+pub const COARSE_CELL_M: f64 = 250.0;
+
+/// What a report says next to a clearance margin that came from a coarse grid.
+pub const COARSE_GRID_WARNING: &str = "a coarse grid (cells over 250 m; e.g. 30″) reads ridges low (GMTED2010 30″ peaks read 100–260 m low): the true margin may be smaller";
+
+/// Mean Earth radius (IUGG), m: converts a geographic grid's latitude spacing to metres.
+const EARTH_MEAN_RADIUS_M: f64 = 6_371_008.8;
+
+/// A source's grid resolution: its sample spacing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution {
+    /// Sample spacing along a meridian (between rows), m. For geographic grids: the latitude
+    /// spacing × the mean Earth radius (1″ ≈ 30.9 m, 3″ ≈ 92.7 m, 30″ ≈ 926.6 m).
+    pub cell_m: f64,
+    /// The latitude spacing in arc-seconds for geographic grids; `None` for projected ones.
+    pub arcsec: Option<f64>,
+}
+
+impl Resolution {
+    /// The resolution of a raster (its row spacing).
+    pub fn of_raster(r: &Raster) -> Self {
+        match r.crs {
+            Crs::Wgs84Geographic => Self {
+                cell_m: r.dy.abs().to_radians() * EARTH_MEAN_RADIUS_M,
+                arcsec: Some(r.dy.abs() * 3600.0),
+            },
+            Crs::Utm { .. } => Self {
+                cell_m: r.dy.abs(),
+                arcsec: None,
+            },
+        }
+    }
+
+    /// Short name: `1″`, `3″`, `30″` for geographic grids, `30 m` for projected ones.
+    pub fn label(&self) -> String {
+        match self.arcsec {
+            Some(a) if (a - a.round()).abs() < 0.01 => format!("{a:.0}″"),
+            Some(a) => format!("{a:.2}″"),
+            None => format!("{:.0} m", self.cell_m),
+        }
+    }
+
+    /// Whether the grid is coarse (cells over [`COARSE_CELL_M`]), so it reads ridges low.
+    pub fn is_coarse(&self) -> bool {
+        self.cell_m > COARSE_CELL_M
+    }
+
+    /// Ordering key: spacing in millimetres (equal for the same nominal spacing written in
+    /// different ways, e.g. an `.hgt` tile's 1/3600° and a GeoTIFF's 0.000277…°).
+    pub(crate) fn key(&self) -> i64 {
+        (self.cell_m * 1000.0).round() as i64
     }
 }
 
@@ -138,6 +200,11 @@ impl Source {
         self.info.void_cells - self.info.filled_cells
     }
 
+    /// The grid's resolution (its sample spacing).
+    pub fn resolution(&self) -> Resolution {
+        Resolution::of_raster(&self.raster)
+    }
+
     /// One line describing the source, e.g. for logs and the editor.
     pub fn description(&self) -> String {
         let r = &self.raster;
@@ -158,10 +225,12 @@ impl Source {
             None => "no data".to_owned(),
         };
         format!(
-            "{name}: {fmt} {}×{} {}, EPSG:{} {rt} (from {}), lat {:.4}..{:.4}, lon {:.4}..{:.4}, heights {range}, {} void cells ({} filled, {} left as no data)",
+            "{name}: {fmt} {}×{} {} ({} grid, ~{:.0} m), EPSG:{} {rt} (from {}), lat {:.4}..{:.4}, lon {:.4}..{:.4}, heights {range}, {} void cells ({} filled, {} left as no data)",
             r.width,
             r.height,
             self.info.encoding,
+            self.resolution().label(),
+            self.resolution().cell_m,
             r.crs.epsg(),
             self.info.georeferenced_from,
             b.south_deg,
@@ -268,9 +337,12 @@ fn geo_bounds(r: &Raster) -> GeoBounds {
     }
 }
 
-/// Terrain heights from an ordered list of sources. At a point, the first source that covers it
-/// *and has data there* gives the height (so a later source can back up voids of an earlier
-/// one); where none has data the answer is `None` — heights are never invented.
+/// Terrain heights from several sources, finest first. At a point, the finest source (smallest
+/// [`Resolution::cell_m`]) that covers it *and has data there* gives the height, so a coarse
+/// source backs up a fine one's voids and the area beyond its footprint; where none has data
+/// the answer is `None` — heights are never invented. Sources are kept sorted by resolution
+/// whatever order they are listed or pushed in; sources of the same resolution (e.g. adjacent
+/// 1″ tiles) keep their listed order, which decides only their shared edge.
 #[derive(Debug, Clone, Default)]
 pub struct Terrain {
     sources: Vec<Source>,
@@ -282,29 +354,45 @@ impl Terrain {
         Self::default()
     }
 
-    /// Load files in order with [`LoadOptions::default`].
+    /// Load files with [`LoadOptions::default`] (no void filling).
     pub fn load(paths: &[PathBuf]) -> Result<Self, TerrainError> {
         Self::load_with(paths, &LoadOptions::default())
     }
 
-    /// Load files in order.
+    /// Load files (then ordered finest first). Void filling
+    /// ([`LoadOptions::fill_voids_max_dist_cells`] > 0) is refused for more than one file: in a
+    /// mosaic a void must fall through to the next source, not be filled.
     pub fn load_with(paths: &[PathBuf], opts: &LoadOptions) -> Result<Self, TerrainError> {
+        if paths.len() > 1 && opts.fill_voids_max_dist_cells > 0 {
+            return Err(TerrainError::Mosaic {
+                detail: format!(
+                    "void filling (fill_voids_max_dist_cells = {}) is refused for a mosaic of {} files: a void falls through to the next, coarser source instead",
+                    opts.fill_voids_max_dist_cells,
+                    paths.len()
+                ),
+            });
+        }
         let sources = paths
             .iter()
             .map(|p| Source::load(p, opts))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { sources })
+        Ok(Self::from_sources(sources))
     }
 
-    /// A mosaic of already-built sources (first has priority).
-    pub fn from_sources(sources: Vec<Source>) -> Self {
+    /// A mosaic of already-built sources (ordered finest first; ties keep the given order).
+    pub fn from_sources(mut sources: Vec<Source>) -> Self {
+        sources.sort_by_key(|s| s.resolution().key());
         Self { sources }
     }
 
+    /// Add a source at its place by resolution (after the sources of the same resolution).
     pub fn push(&mut self, source: Source) {
-        self.sources.push(source);
+        let k = source.resolution().key();
+        let at = self.sources.partition_point(|s| s.resolution().key() <= k);
+        self.sources.insert(at, source);
     }
 
+    /// The sources, finest first.
     pub fn sources(&self) -> &[Source] {
         &self.sources
     }
@@ -313,7 +401,7 @@ impl Terrain {
         self.sources.is_empty()
     }
 
-    /// One line per source.
+    /// One line per source, finest first.
     pub fn descriptions(&self) -> Vec<String> {
         self.sources.iter().map(Source::description).collect()
     }
@@ -321,9 +409,23 @@ impl Terrain {
     /// Bilinear height (m MSL) at a WGS-84 latitude/longitude; `None` = no data.
     #[inline]
     pub fn height_msl_m(&self, lat_deg: f64, lon_deg: f64) -> Option<f64> {
+        self.sample(lat_deg, lon_deg).map(|(h, _)| h)
+    }
+
+    /// Height (m MSL) and the index (into [`Terrain::sources`]) of the source that gave it: the
+    /// finest with data at the point; `None` = no source has data there.
+    #[inline]
+    pub fn sample(&self, lat_deg: f64, lon_deg: f64) -> Option<(f64, usize)> {
         self.sources
             .iter()
-            .find_map(|s| s.height_msl_m(lat_deg, lon_deg))
+            .enumerate()
+            .find_map(|(i, s)| s.height_msl_m(lat_deg, lon_deg).map(|h| (h, i)))
+    }
+
+    /// Height (m MSL) and the resolution of the source that gave it.
+    pub fn sample_with_resolution(&self, lat_deg: f64, lon_deg: f64) -> Option<(f64, Resolution)> {
+        self.sample(lat_deg, lon_deg)
+            .map(|(h, i)| (h, self.sources[i].resolution()))
     }
 
     /// Whether some source's footprint contains the point (it may still be a void there).

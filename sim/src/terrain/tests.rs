@@ -298,8 +298,19 @@ fn nodata_tag_voids_and_implausible_values() {
     assert!(s.height_msl_m(0.5, 0.5).is_none()); // (col 5, row 5)
     assert!(s.height_msl_m(0.5, 0.45).is_none()); // touches the void with weight
     assert!(s.height_msl_m(0.5, 0.3).is_some());
-    // With the default fill both single-cell voids are filled (1 cell from data).
+    // By default voids stay no data (never heights).
     let s = load_one(&p).unwrap();
+    assert_eq!(
+        (s.info().void_cells, s.info().filled_cells, s.nodata_cells()),
+        (2, 0, 2)
+    );
+    assert!(s.height_msl_m(0.5, 0.5).is_none());
+    // Asked to, a single source fills both single-cell voids (1 cell from data).
+    let fill = LoadOptions {
+        fill_voids_max_dist_cells: 3,
+        ..LoadOptions::default()
+    };
+    let s = Source::load(&p, &fill).unwrap();
     assert_eq!(
         (s.info().void_cells, s.info().filled_cells, s.nodata_cells()),
         (2, 2, 0)
@@ -561,6 +572,113 @@ fn mosaic_first_source_with_data_wins() {
     // A missing file fails the whole load, naming it.
     let e = Terrain::load(&[dir.path().join("nope.hgt")]).unwrap_err();
     assert!(e.to_string().contains("nope.hgt"));
+}
+
+/// A geographic source built in code: `w`×`h` samples from (`lon0`, `lat0`) (centre of the
+/// north-west sample) at `step` degrees, all `height_m` except NaN voids where `void` says.
+fn synthetic_source(
+    name: &str,
+    (w, h): (usize, usize),
+    (lon0, lat0): (f64, f64),
+    step: f64,
+    height_m: f32,
+    void: impl Fn(usize, usize) -> bool,
+) -> Source {
+    let mut hs = vec![height_m; w * h];
+    for r in 0..h {
+        for c in 0..w {
+            if void(c, r) {
+                hs[r * w + c] = f32::NAN;
+            }
+        }
+    }
+    let raster = Raster::new(w, h, Crs::Wgs84Geographic, (lon0, lat0), (step, step), hs).unwrap();
+    let info = SourceInfo {
+        path: PathBuf::from(name),
+        format: SourceFormat::GeoTiff,
+        encoding: "synthetic".into(),
+        raster_type: RasterType::PixelIsPoint,
+        georeferenced_from: "code".into(),
+        void_cells: raster.nodata_count(),
+        filled_cells: 0,
+        implausible_cells: 0,
+    };
+    Source::new(raster, info)
+}
+
+#[test]
+fn the_finest_source_with_data_wins_whatever_the_listing_order() {
+    // Fine: 1″-like, 0.001° spacing, 100 m, lat 0–0.1, lon 0–0.1, with a void block at
+    // 0.04–0.06° (samples 40..=60 in both directions). Coarse: 0.01°, 300 m, lat −1..1,
+    // lon −1..1, no voids.
+    let fine = synthetic_source("fine", (101, 101), (0.0, 0.1), 0.001, 100.0, |c, r| {
+        (40..=60).contains(&c) && (40..=60).contains(&r)
+    });
+    let coarse = synthetic_source("coarse", (201, 201), (-1.0, 1.0), 0.01, 300.0, |_, _| false);
+    assert!((fine.resolution().arcsec.unwrap() - 3.6).abs() < 1e-9);
+    assert_eq!(coarse.resolution().label(), "36″");
+    // 0.001° of latitude on the mean-radius sphere: 111.195 m.
+    assert!((fine.resolution().cell_m - 111.195).abs() < 0.01);
+    let orders = [
+        Terrain::from_sources(vec![fine.clone(), coarse.clone()]),
+        Terrain::from_sources(vec![coarse.clone(), fine.clone()]),
+        {
+            let mut t = Terrain::empty();
+            t.push(coarse.clone());
+            t.push(fine.clone());
+            t
+        },
+    ];
+    for t in &orders {
+        assert_eq!(t.sources()[0].path(), Path::new("fine"));
+        // Fine data: the fine height.
+        assert_eq!(t.sample(0.02, 0.02), Some((100.0, 0)));
+        assert_eq!(t.height_msl_m(0.09, 0.01), Some(100.0));
+        // In the fine tile's void (and where a void sample carries weight): the coarse height.
+        assert_eq!(t.sample(0.05, 0.05), Some((300.0, 1)));
+        assert_eq!(t.height_msl_m(0.0395, 0.05), Some(300.0));
+        // Outside the fine footprint: the coarse one.
+        assert_eq!(t.height_msl_m(0.5, 0.5), Some(300.0));
+        assert_eq!(t.height_msl_m(-0.5, -0.5), Some(300.0));
+        let (_, r) = t.sample_with_resolution(0.05, 0.05).unwrap();
+        assert!(r.is_coarse());
+        // Outside both: no data.
+        assert_eq!(t.sample(3.0, 3.0), None);
+    }
+}
+
+#[test]
+fn a_mosaic_refuses_void_filling_and_loads_finest_first() {
+    let dir = tempfile::tempdir().unwrap();
+    // Coarse listed first; fine has a void in the middle.
+    let mut fv = vec![100.0; 20 * 20];
+    fv[10 * 20 + 10] = -32768.0;
+    let pf = write(
+        dir.path(),
+        "fine.tif",
+        &TiffSpec::geographic(20, 20, fv, 0.0, 1.0, 0.01).build(),
+    );
+    let pc = write(
+        dir.path(),
+        "coarse.tif",
+        &TiffSpec::geographic(10, 10, vec![300.0; 100], -0.5, 1.5, 0.2).build(),
+    );
+    let t = Terrain::load(&[pc.clone(), pf.clone()]).unwrap();
+    assert!(t.sources()[0].path().ends_with("fine.tif"));
+    assert_eq!(t.sources()[0].nodata_cells(), 1);
+    // The void sample itself (col 10, row 10 → lon 0.10, lat 0.90): the coarse height.
+    assert_eq!(t.height_msl_m(0.90, 0.10), Some(300.0));
+    assert_eq!(t.height_msl_m(0.95, 0.05), Some(100.0));
+    let fill = LoadOptions {
+        fill_voids_max_dist_cells: 3,
+        ..LoadOptions::default()
+    };
+    let e = Terrain::load_with(&[pc, pf.clone()], &fill).unwrap_err();
+    assert!(matches!(e, TerrainError::Mosaic { .. }), "{e}");
+    assert!(e.to_string().contains("void filling"), "{e}");
+    // One file may still be filled on request.
+    let one = Terrain::load_with(&[pf], &fill).unwrap();
+    assert_eq!(one.height_msl_m(0.90, 0.10), Some(100.0));
 }
 
 #[test]

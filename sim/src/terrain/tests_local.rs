@@ -377,3 +377,114 @@ fn hillshade_by_horn_on_planes() {
     assert_eq!(&img[36..40], &[0, 0, 0, 0]);
     assert_eq!(img[3], 255);
 }
+
+#[test]
+fn coverage_is_split_by_the_resolution_of_each_cell() {
+    // 3×2 nodes 100 m apart; the two west columns from a 1″ source, the east column from a
+    // 30″ one. A cell is as good as its coarsest node: cell 0 is 1″, cell 1 is 30″.
+    let fine = Resolution {
+        cell_m: 30.9,
+        arcsec: Some(1.0),
+    };
+    let coarse = Resolution {
+        cell_m: 926.6,
+        arcsec: Some(30.0),
+    };
+    let hs = vec![0.0, 0.0, 100.0, 0.0, 0.0, 100.0];
+    let g = LocalTerrain::from_grid(frame(), (0.0, 0.0), 100.0, 3, 2, hs)
+        .unwrap()
+        // Listed coarse first on purpose: kept finest first.
+        .with_resolutions(vec![coarse, fine], vec![1, 1, 0, 1, 1, 0])
+        .unwrap();
+    assert_eq!(g.resolutions(), &[fine, coarse]);
+    assert_eq!(g.node_resolution(2, 0), Some(coarse));
+    assert_eq!(g.resolution_at(50.0, 50.0), Some(fine));
+    assert_eq!(g.resolution_at(150.0, 50.0), Some(coarse));
+    // Level at 500 m from east 0 to 200: half over each cell; the terrain rises to 100 m at
+    // the east end, so the minimum (400 m) is over the 30″ cell.
+    let r = g.clearance_along(&[[0.0, 50.0, 500.0], [200.0, 50.0, 500.0]]);
+    assert_eq!(r.checked_fraction, 1.0);
+    assert_eq!(r.checked_by_resolution.len(), 2);
+    let (a, b) = (r.checked_by_resolution[0], r.checked_by_resolution[1]);
+    assert_eq!((a.resolution, b.resolution), (Some(fine), Some(coarse)));
+    assert!((a.fraction - 0.5).abs() < 1e-12 && (b.fraction - 0.5).abs() < 1e-12);
+    assert!((a.length_m - 100.0).abs() < 1e-9 && (b.length_m - 100.0).abs() < 1e-9);
+    assert!((r.min_agl_m.unwrap() - 400.0).abs() < 1e-9);
+    assert_eq!(r.min_agl_resolution, Some(coarse));
+    assert!((r.coarse_fraction() - 0.5).abs() < 1e-12);
+    assert_eq!(r.unchecked_fraction(), 0.0);
+    // Only over the west cell: all 1″, the minimum too.
+    let r = g.clearance_along(&[[10.0, 50.0, 500.0], [90.0, 50.0, 500.0]]);
+    assert_eq!(r.checked_by_resolution.len(), 1);
+    assert_eq!(r.checked_by_resolution[0].resolution, Some(fine));
+    assert_eq!(r.min_agl_resolution, Some(fine));
+    // Half off the grid: 0.5 checked (all 30″), 0.5 unchecked.
+    let r = g.clearance_along(&[[100.0, 50.0, 500.0], [300.0, 50.0, 500.0]]);
+    assert!((r.checked_fraction - 0.5).abs() < 1e-12);
+    assert!((r.unchecked_fraction() - 0.5).abs() < 1e-12);
+    assert_eq!(r.checked_by_resolution.len(), 1);
+    assert!((r.checked_by_resolution[0].fraction - 0.5).abs() < 1e-12);
+    // A grid given without resolutions reports its coverage as of unknown resolution.
+    let plain = grid(0.0, 0.0, 100.0, 3, 2, |_, _| 0.0);
+    let r = plain.clearance_along(&[[0.0, 50.0, 500.0], [200.0, 50.0, 500.0]]);
+    assert_eq!(r.checked_by_resolution.len(), 1);
+    assert_eq!(r.checked_by_resolution[0].resolution, None);
+    assert_eq!(r.checked_by_resolution[0].fraction, 1.0);
+    assert_eq!(r.min_agl_resolution, None);
+    // Bad resolution tables are refused.
+    let g2 = grid(0.0, 0.0, 100.0, 3, 2, |_, _| 0.0);
+    assert!(g2.clone().with_resolutions(vec![fine], vec![0; 5]).is_err());
+    assert!(g2.with_resolutions(vec![fine], vec![1; 6]).is_err());
+}
+
+#[test]
+fn a_route_over_a_fine_tile_and_a_coarse_grid_is_split_between_them() {
+    // At the equator: a fine source (0.001°, 100 m) over lon −0.1..0 (footprint to +0.0005°,
+    // i.e. 0.0005° × π/180 × 6,378,137 m = 55.7 m east of the origin) and a coarse source
+    // (0.01°, 300 m) over lon/lat −1..1. A level route at 1000 m from east −4 km to +4 km on a
+    // 50 m grid: nodes at 0 and 50 m read the fine tile, the node at 100 m the coarse one, so
+    // cells up to 50 m are fine and the rest coarse: 4,050 m of 8,000 m fine.
+    let src = |step: f64, (w, h): (usize, usize), (lon0, lat0): (f64, f64), z: f32| {
+        let raster = Raster::new(
+            w,
+            h,
+            Crs::Wgs84Geographic,
+            (lon0, lat0),
+            (step, step),
+            vec![z; w * h],
+        )
+        .unwrap();
+        let info = SourceInfo {
+            path: "synthetic".into(),
+            format: SourceFormat::GeoTiff,
+            encoding: "f32".into(),
+            raster_type: RasterType::PixelIsPoint,
+            georeferenced_from: "code".into(),
+            void_cells: 0,
+            filled_cells: 0,
+            implausible_cells: 0,
+        };
+        Source::new(raster, info)
+    };
+    let fine = src(0.001, (101, 101), (-0.1, 0.05), 100.0);
+    let coarse = src(0.01, (201, 201), (-1.0, 1.0), 300.0);
+    let fr = LocalFrame::new(0.0, 0.0);
+    for sources in [
+        vec![coarse.clone(), fine.clone()],
+        vec![fine.clone(), coarse.clone()],
+    ] {
+        let terrain = Terrain::from_sources(sources);
+        let g = LocalTerrain::build(&terrain, &fr, (-5000.0, 5000.0), (-1000.0, 1000.0), 50.0)
+            .unwrap();
+        assert_eq!(g.resolutions().len(), 2);
+        let r = g.clearance_along(&[[-4000.0, 0.0, 1000.0], [4000.0, 0.0, 1000.0]]);
+        assert!((r.checked_fraction - 1.0).abs() < 1e-12);
+        let (a, b) = (r.checked_by_resolution[0], r.checked_by_resolution[1]);
+        assert!(!a.resolution.unwrap().is_coarse() && b.resolution.unwrap().is_coarse());
+        assert!((a.fraction - 4050.0 / 8000.0).abs() < 1e-9, "{a:?}");
+        assert!((b.fraction - 3950.0 / 8000.0).abs() < 1e-9, "{b:?}");
+        // Over the coarse grid the route is 700 m up, over the fine tile 900 m.
+        assert!((r.min_agl_m.unwrap() - 700.0).abs() < 1e-6);
+        assert!(r.min_agl_resolution.unwrap().is_coarse());
+    }
+}

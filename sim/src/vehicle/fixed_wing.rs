@@ -783,6 +783,10 @@ impl Simulation for FixedWingSim {
             energy_used_kwh,
             min_agl_m: clearance.min_agl_m,
             terrain_coverage: clearance.coverage,
+            min_agl_resolution: clearance.min_agl_resolution.clone(),
+            min_agl_warning: clearance.min_agl_warning.clone(),
+            terrain_coverage_by_resolution: clearance.by_resolution.clone(),
+            terrain_unchecked_fraction: (1.0 - clearance.coverage).clamp(0.0, 1.0),
             max_temp_c,
             limit_exceedances,
         };
