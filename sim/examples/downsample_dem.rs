@@ -68,7 +68,9 @@ fn run() -> Result<(), String> {
             return Err("--crop needs a geographic (EPSG:4326) source".to_owned());
         }
         if !(s < n && w < e) {
-            return Err(format!("--crop {s} {n} {w} {e}: need SOUTH < NORTH and WEST < EAST"));
+            return Err(format!(
+                "--crop {s} {n} {w} {e}: need SOUTH < NORTH and WEST < EAST"
+            ));
         }
         let (ca, ra) = r.col_row(w, n);
         let (cb, rb) = r.col_row(e, s);

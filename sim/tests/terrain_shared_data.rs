@@ -109,7 +109,7 @@ fn every_shared_dem_loads() {
     let dir = shared_or_skip!();
     let mut files = Vec::new();
     dem_files(&dir, &mut files);
-    assert_eq!(files.len(), 7, "{files:?}");
+    assert_eq!(files.len(), 9, "{files:?}");
     // (file name, width, height, encoding fragment) from the README's table and the file headers.
     let expect = [
         (
@@ -133,6 +133,13 @@ fn every_shared_dem_loads() {
         ("N37W122.hgt", 1201, 1201, "int16 big-endian"),
         ("N37W123.hgt", 1201, 1201, "int16 big-endian"),
         ("N37W123_raw_with_voids.hgt", 1201, 1201, "int16 big-endian"),
+        ("N33W119.hgt", 3601, 3601, "int16 big-endian, 1″"),
+        (
+            "md30_gmted_gmt.tif",
+            444,
+            371,
+            "float32, strips, uncompressed",
+        ),
         (
             "glo30_cut_los_angeles_tile_0.tif",
             191,

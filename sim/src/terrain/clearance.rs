@@ -166,8 +166,9 @@ impl LocalTerrain {
         // The class of the cell under a point (for a path without length).
         let class_at = |p: [f64; 3]| {
             let (fx, fy) = self.frac(p[0], p[1]);
-            self.cell_of(fx, fy)
-                .map_or(UNKNOWN_RESOLUTION, |(c, r)| self.cell_resolution_class(c, r))
+            self.cell_of(fx, fy).map_or(UNKNOWN_RESOLUTION, |(c, r)| {
+                self.cell_resolution_class(c, r)
+            })
         };
         if path_enu_m.len() == 1 {
             let p = path_enu_m[0];

@@ -276,7 +276,9 @@ impl LocalTerrain {
         let i = r * self.nx + c;
         let k = &self.node_resolution;
         // Classes are finest first, so the coarsest is the largest index (unknown = 255 wins).
-        k[i].max(k[i + 1]).max(k[i + self.nx]).max(k[i + self.nx + 1])
+        k[i].max(k[i + 1])
+            .max(k[i + self.nx])
+            .max(k[i + self.nx + 1])
     }
     /// Resolution of the terrain under a local point (the coarsest of its cell's nodes); `None`
     /// off the grid or where unknown.

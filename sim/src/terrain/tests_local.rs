@@ -474,8 +474,8 @@ fn a_route_over_a_fine_tile_and_a_coarse_grid_is_split_between_them() {
         vec![fine.clone(), coarse.clone()],
     ] {
         let terrain = Terrain::from_sources(sources);
-        let g = LocalTerrain::build(&terrain, &fr, (-5000.0, 5000.0), (-1000.0, 1000.0), 50.0)
-            .unwrap();
+        let g =
+            LocalTerrain::build(&terrain, &fr, (-5000.0, 5000.0), (-1000.0, 1000.0), 50.0).unwrap();
         assert_eq!(g.resolutions().len(), 2);
         let r = g.clearance_along(&[[-4000.0, 0.0, 1000.0], [4000.0, 0.0, 1000.0]]);
         assert!((r.checked_fraction - 1.0).abs() < 1e-12);
