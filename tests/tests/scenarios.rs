@@ -45,9 +45,9 @@ fn kvny_ktoa_commute() {
         ((1.0 - soc) * 22.0 - e).abs() < 0.1 * e,
         "SOC {soc}, {e} kWh"
     );
-    // KTOA (33.80° N) lies outside the 34–35° N tile: coverage is partial, and reported.
+    // The mosaic (1″ N34 + 1″ N33 + the 30″ grid under their voids) covers the whole route.
     let cov = metric(&r, "terrain_coverage");
-    assert!(cov > 0.3 && cov < 0.9, "{cov}");
+    assert!(cov > 0.9999, "{cov}");
     assert!(metric(&r, "min_agl_m") > 0.0);
     // Golden values (regression, in addition to the above): 1102 s, SOC 0.528, 11.4 kWh.
     assert!((t - 1102.0).abs() < 20.0, "golden flight time {t}");
