@@ -7,6 +7,7 @@ use crate::terrain_layer::TerrainLayer;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Span};
 use voltwake_sim::frames::LocalFrame;
+use voltwake_sim::terrain::Resolution;
 use voltwake_sim::units::m_to_ft;
 
 /// Default minimum clearance, ft: 14 CFR 91.119(c), 500 ft above the surface outside congested
@@ -20,6 +21,8 @@ pub struct ClearanceWarning {
     pub to_m: f64,
     pub min_clearance_m: f64,
     pub segment: usize,
+    /// Resolution of the terrain under the lowest clearance (e.g. `30″`), if known.
+    pub resolution: Option<Resolution>,
 }
 
 /// Spacing of the clearance check along the route, m: the posting of the 1-arc-second
@@ -52,17 +55,23 @@ pub struct Profile {
     pub warnings: Vec<ClearanceWarning>,
     /// Fraction of the check's samples with terrain data (0–1).
     pub checked_fraction: f64,
+    /// That fraction split by the resolution of the source answering at each sample, finest
+    /// first (samples whose resolution is unknown are left out).
+    pub checked_by_resolution: Vec<(Resolution, f64)>,
     /// Spacing of the check, m.
     pub check_step_m: f64,
 }
 
 /// Check the plan's clearance every `CHECK_STEP_M` against `min_clearance_m` (not within
 /// `TERMINAL_RADIUS_M` of the `airports`, east/north m, unless below the ground) and keep at
-/// most `display_points` samples for drawing.
+/// most `display_points` samples for drawing. `resolution` says which source resolution
+/// answers at a latitude/longitude (for the coverage split and the warnings).
+#[allow(clippy::too_many_arguments)]
 pub fn compute_profile(
     plan: &Plan,
     frame: &LocalFrame,
     height: &dyn Fn(f64, f64) -> Option<f64>,
+    resolution: &dyn Fn(f64, f64) -> Option<Resolution>,
     min_clearance_m: f64,
     airports: &[(f64, f64)],
     display_points: usize,
@@ -85,6 +94,7 @@ pub fn compute_profile(
     let per_bin = n.div_ceil(display_points.max(2));
     let mut bin: Option<(f64, f64, Option<f64>, usize, f64)> = None;
     let mut with_terrain = 0usize;
+    let mut by_res: Vec<(Resolution, usize)> = Vec::new();
     let mut open: Option<ClearanceWarning> = None;
     let mut k = 1;
     for i in 0..n {
@@ -106,6 +116,13 @@ pub fn compute_profile(
         let terrain = height(lat, lon);
         let seg = seg_of_point[k];
         with_terrain += usize::from(terrain.is_some());
+        let res = terrain.and_then(|_| resolution(lat, lon));
+        if let Some(r) = res {
+            match by_res.iter_mut().find(|(q, _)| q.label() == r.label()) {
+                Some((_, c)) => *c += 1,
+                None => by_res.push((r, 1)),
+            }
+        }
         let clear = terrain.map(|h| alt - h);
         let terminal = || {
             airports
@@ -124,7 +141,10 @@ pub fn compute_profile(
             match &mut open {
                 Some(w) => {
                     w.to_m = d;
-                    w.min_clearance_m = w.min_clearance_m.min(c);
+                    if c < w.min_clearance_m {
+                        w.min_clearance_m = c;
+                        w.resolution = res;
+                    }
                 }
                 None => {
                     open = Some(ClearanceWarning {
@@ -132,6 +152,7 @@ pub fn compute_profile(
                         to_m: d,
                         min_clearance_m: c,
                         segment: seg,
+                        resolution: res,
                     })
                 }
             }
@@ -158,6 +179,11 @@ pub fn compute_profile(
         p.warnings.push(w);
     }
     p.checked_fraction = with_terrain as f64 / n as f64;
+    by_res.sort_by(|a, b| a.0.cell_m.total_cmp(&b.0.cell_m));
+    p.checked_by_resolution = by_res
+        .into_iter()
+        .map(|(r, c)| (r, c as f64 / n as f64))
+        .collect();
     p
 }
 
@@ -235,10 +261,12 @@ impl ProfileView {
         }
         self.cache_key = Some(key);
         let h = |lat: f64, lon: f64| terrain.height_msl_m(lat, lon);
+        let res = |lat: f64, lon: f64| terrain.resolution_at(lat, lon);
         self.profile = compute_profile(
             plan,
             frame,
             &h,
+            &res,
             voltwake_sim::units::ft_to_m(self.min_clearance_ft),
             airports,
             DISPLAY_POINTS,
@@ -261,10 +289,21 @@ impl ProfileView {
                 ui.label("No route to profile.");
             } else {
                 let pct = p.checked_fraction * 100.0;
-                let txt = format!(
+                let mut txt = format!(
                     "Terrain checked every {:.0} m along {pct:.0} % of the route",
                     p.check_step_m
                 );
+                if !p.checked_by_resolution.is_empty() {
+                    let parts: Vec<String> = p
+                        .checked_by_resolution
+                        .iter()
+                        .map(|(r, f)| format!("{} {:.0} %", r.label(), 100.0 * f))
+                        .collect();
+                    txt += &format!(" ({})", parts.join(", "));
+                }
+                if p.checked_by_resolution.iter().any(|(r, _)| r.is_coarse()) {
+                    txt += "; a 30″ grid reads ridges low";
+                }
                 if pct < 99.95 {
                     ui.label(
                         RichText::new(txt + " (no terrain data for the rest)")
@@ -278,11 +317,17 @@ impl ProfileView {
             // hundreds; the row must not push the plot out of the panel).
             let warning_link = |ui: &mut Ui, w: &ClearanceWarning| {
                 let t = format!(
-                    "⚠ segment {}: {:.0} ft clearance at {:.1}–{:.1} km",
+                    "⚠ segment {}: {:.0} ft clearance at {:.1}–{:.1} km{}",
                     w.segment + 1,
                     m_to_ft(w.min_clearance_m),
                     w.from_m / 1000.0,
-                    w.to_m / 1000.0
+                    w.to_m / 1000.0,
+                    match w.resolution {
+                        Some(r) if r.is_coarse() =>
+                            format!(" ({} terrain: reads ridges low, may be less)", r.label()),
+                        Some(r) => format!(" ({} terrain)", r.label()),
+                        None => String::new(),
+                    }
                 );
                 ui.link(RichText::new(t).color(Color32::from_rgb(255, 90, 70)))
                     .clicked()
@@ -410,7 +455,7 @@ mod tests {
                 0.0
             })
         };
-        let p = compute_profile(&plan, &frame, &h, 152.4, &[], 100);
+        let p = compute_profile(&plan, &frame, &h, &|_, _| None, 152.4, &[], 100);
         assert_eq!(p.warnings.len(), 1);
         let w = &p.warnings[0];
         assert!(
@@ -439,7 +484,7 @@ mod tests {
                 0.0
             })
         };
-        let p = compute_profile(&plan, &frame, &h, 152.4, &[], 10);
+        let p = compute_profile(&plan, &frame, &h, &|_, _| None, 152.4, &[], 10);
         assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
         let w = &p.warnings[0];
         assert!((w.from_m - 33_300.0).abs() <= 60.0, "{w:?}");
@@ -464,7 +509,15 @@ mod tests {
             notes: vec![],
         };
         let frame = LocalFrame::new(0.0, 0.0);
-        let p = compute_profile(&plan, &frame, &|_, _| Some(0.0), 152.4, &[], 50);
+        let p = compute_profile(
+            &plan,
+            &frame,
+            &|_, _| Some(0.0),
+            &|_, _| None,
+            152.4,
+            &[],
+            50,
+        );
         assert_eq!(p.warnings.len(), 2, "{:?}", p.warnings);
         assert_eq!((p.warnings[0].segment, p.warnings[1].segment), (0, 1));
         assert!(p.warnings[0].to_m <= 5_000.0 && p.warnings[1].from_m >= 5_000.0);
@@ -514,22 +567,30 @@ mod tests {
         };
         let frame = LocalFrame::new(0.0, 0.0);
         let flat = |_: f64, _: f64| Some(0.0);
-        let p = compute_profile(&plan, &frame, &flat, 152.4, &[], 50);
+        let p = compute_profile(&plan, &frame, &flat, &|_, _| None, 152.4, &[], 50);
         assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
         assert!(
             (p.warnings[0].to_m - 3_048.0).abs() <= CHECK_STEP_M,
             "{:?}",
             p.warnings
         );
-        let p = compute_profile(&plan, &frame, &flat, 152.4, &[(0.0, 0.0)], 50);
+        let p = compute_profile(&plan, &frame, &flat, &|_, _| None, 152.4, &[(0.0, 0.0)], 50);
         assert!(p.warnings.is_empty(), "{:?}", p.warnings);
         // An airport far away exempts nothing.
-        let p = compute_profile(&plan, &frame, &flat, 152.4, &[(50_000.0, 0.0)], 50);
+        let p = compute_profile(
+            &plan,
+            &frame,
+            &flat,
+            &|_, _| None,
+            152.4,
+            &[(50_000.0, 0.0)],
+            50,
+        );
         assert_eq!(p.warnings.len(), 1);
         // Below the ground is always reported, airport or not: a 40 m hill under the first
         // kilometre of the climb.
         let hill = |_: f64, lon: f64| Some(if lon * 111_320.0 < 1_000.0 { 40.0 } else { 0.0 });
-        let p = compute_profile(&plan, &frame, &hill, 152.4, &[(0.0, 0.0)], 50);
+        let p = compute_profile(&plan, &frame, &hill, &|_, _| None, 152.4, &[(0.0, 0.0)], 50);
         assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
         assert!(p.warnings[0].min_clearance_m < 0.0);
     }
@@ -542,8 +603,60 @@ mod tests {
             notes: vec![],
         };
         let frame = LocalFrame::new(0.0, 0.0);
-        let p = compute_profile(&plan, &frame, &|_, _| None, 152.4, &[], 10);
+        let p = compute_profile(&plan, &frame, &|_, _| None, &|_, _| None, 152.4, &[], 10);
         assert!(p.warnings.is_empty());
         assert_eq!(p.checked_fraction, 0.0);
+    }
+
+    #[test]
+    fn coverage_is_split_by_resolution_and_a_coarse_minimum_is_flagged() {
+        // 100 km at 500 m over 0 m terrain; the west half answered by a 1″ source, the east
+        // half by a 30″ one; a 450 m ridge at 75 km (over the 30″ part).
+        let plan = Plan {
+            points: vec![pt(0.0, 500.0), pt(100_000.0, 500.0)],
+            segment_points: vec![(0, 1)],
+            notes: vec![],
+        };
+        let frame = LocalFrame::new(0.0, 0.0);
+        let fine = Resolution {
+            cell_m: 30.9,
+            arcsec: Some(1.0),
+        };
+        let coarse = Resolution {
+            cell_m: 926.6,
+            arcsec: Some(30.0),
+        };
+        let h = |_: f64, lon: f64| {
+            let e = lon * 111_320.0;
+            Some(if (e - 75_000.0).abs() <= 100.0 {
+                450.0
+            } else {
+                0.0
+            })
+        };
+        let res = |_: f64, lon: f64| {
+            Some(if lon * 111_320.0 < 50_000.0 {
+                fine
+            } else {
+                coarse
+            })
+        };
+        let p = compute_profile(&plan, &frame, &h, &res, 152.4, &[], 50);
+        assert_eq!(
+            p.checked_by_resolution.len(),
+            2,
+            "{:?}",
+            p.checked_by_resolution
+        );
+        let (r0, f0) = p.checked_by_resolution[0];
+        let (r1, f1) = p.checked_by_resolution[1];
+        assert_eq!((r0.label().as_str(), r1.label().as_str()), ("1″", "30″"));
+        // Half the samples each, within one 30 m sample of 3,335.
+        assert!(
+            (f0 - 0.5).abs() < 1e-3 && (f1 - 0.5).abs() < 1e-3,
+            "{f0} {f1}"
+        );
+        assert_eq!(p.warnings.len(), 1);
+        assert!(p.warnings[0].resolution.is_some_and(|r| r.is_coarse()));
     }
 }

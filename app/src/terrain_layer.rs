@@ -6,10 +6,16 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, channel};
+use voltwake_sim::terrain::Resolution;
 
 /// Height above mean sea level at a latitude/longitude, `None` where no source has data.
 pub trait HeightQuery: Send + Sync {
     fn height_msl_m(&self, lat_deg: f64, lon_deg: f64) -> Option<f64>;
+    /// Resolution of the source that answers at a point (the finest with data); `None` where
+    /// none has data or it is not known.
+    fn resolution_at(&self, _lat_deg: f64, _lon_deg: f64) -> Option<Resolution> {
+        None
+    }
 }
 
 /// An RGBA image covering a rectangle of the scene's local East-North frame (row 0 north).
@@ -159,6 +165,11 @@ impl TerrainLayer {
 
     pub fn height_msl_m(&self, lat: f64, lon: f64) -> Option<f64> {
         self.heights().and_then(|h| h.height_msl_m(lat, lon))
+    }
+
+    /// Resolution of the source answering at a point (see [`HeightQuery::resolution_at`]).
+    pub fn resolution_at(&self, lat: f64, lon: f64) -> Option<Resolution> {
+        self.heights().and_then(|h| h.resolution_at(lat, lon))
     }
 
     /// Problems to show the user (missing files, failed loads).

@@ -6,7 +6,7 @@ use crate::terrain_layer::{EnImage, HeightQuery};
 use std::path::PathBuf;
 use std::sync::Arc;
 use voltwake_sim::frames::LocalFrame;
-use voltwake_sim::terrain::{HillshadeOptions, LocalTerrain, Terrain};
+use voltwake_sim::terrain::{HillshadeOptions, LocalTerrain, Resolution, Terrain};
 
 struct MosaicHeights(Terrain);
 
@@ -14,10 +14,16 @@ impl HeightQuery for MosaicHeights {
     fn height_msl_m(&self, lat_deg: f64, lon_deg: f64) -> Option<f64> {
         self.0.height_msl_m(lat_deg, lon_deg)
     }
+    fn resolution_at(&self, lat_deg: f64, lon_deg: f64) -> Option<Resolution> {
+        self.0
+            .sample_with_resolution(lat_deg, lon_deg)
+            .map(|(_, r)| r)
+    }
 }
 
-/// Load `paths` (all exist), return one shaded image per source (at most `max_px` a side) and a
-/// height query over the whole mosaic.
+/// Load `paths` (all exist), return one shaded image per source (at most `max_px` a side;
+/// coarsest first, so finer images are drawn over coarser ones) and a height query over the
+/// whole mosaic (finest source with data wins).
 pub fn load(
     paths: &[PathBuf],
     max_px: usize,
@@ -34,6 +40,11 @@ pub fn load(
     if sources.is_empty() {
         return Err(problems.join("; "));
     }
+    // Coarsest first: the map draws images in order, so the finest ends up on top.
+    sources.sort_by(|a, b| {
+        let cell = |t: &Terrain| t.sources().first().map_or(0.0, |s| s.resolution().cell_m);
+        cell(b).total_cmp(&cell(a))
+    });
     let mut images = Vec::new();
     for t in &sources {
         let Some(b) = t.bounds() else { continue };

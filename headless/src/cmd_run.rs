@@ -187,12 +187,44 @@ fn print_summary(r: &RunReport) {
     if let Some(e) = f("final_available_energy_kwh") {
         println!("  available energy {e:>9.2} kWh");
     }
+    let res = m.get("min_agl_resolution").and_then(|v| v.as_str());
     match f("min_agl_m") {
         Some(a) => println!(
-            "  min AGL          {a:>9.0} m ({:.0} % of the route checked)",
+            "  min AGL          {a:>9.0} m over {} terrain ({:.1} % of the route checked)",
+            res.unwrap_or("unknown-resolution"),
             100.0 * f("terrain_coverage").unwrap_or(0.0)
         ),
         None => println!("  min AGL          no terrain data along the route"),
+    }
+    if let Some(w) = m.get("min_agl_warning").and_then(|v| v.as_str()) {
+        println!(
+            "  WARNING          min AGL is from a {}: {w}",
+            res.unwrap_or("coarse grid")
+        );
+    }
+    if let Some(serde_json::Value::Array(by)) = m.get("terrain_coverage_by_resolution")
+        && !by.is_empty()
+    {
+        let parts: Vec<String> = by
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} {:.1} %{}",
+                    c["resolution"].as_str().unwrap_or("?"),
+                    100.0 * c["fraction"].as_f64().unwrap_or(f64::NAN),
+                    if c["coarse"].as_bool() == Some(true) {
+                        " (coarse: reads ridges low)"
+                    } else {
+                        ""
+                    }
+                )
+            })
+            .collect();
+        println!(
+            "  terrain checked  {}, unchecked {:.1} % (by path length)",
+            parts.join(", "),
+            100.0 * f("terrain_unchecked_fraction").unwrap_or(0.0)
+        );
     }
     if let Some(serde_json::Value::Array(ex)) = m.get("limit_exceedances") {
         for e in ex {
