@@ -530,7 +530,7 @@ impl ElectricChain {
             (op.current_a * op.voltage_v, op.supply)
         };
         let (p_full, _) = p(1.0);
-        if !(battery_power_w > 0.0) {
+        if battery_power_w.is_nan() || battery_power_w <= 0.0 {
             return 0.0;
         }
         if p_full <= battery_power_w {

@@ -660,7 +660,7 @@ impl FixedWingPowertrain for SurrogateChain {
         tas_mps: f64,
         rho_kg_m3: f64,
     ) -> f64 {
-        if !(battery_power_w > 0.0) {
+        if battery_power_w.is_nan() || battery_power_w <= 0.0 {
             return 0.0;
         }
         let (_, v, rho) = Self::sanitize(0.0, tas_mps, rho_kg_m3);
