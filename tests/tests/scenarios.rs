@@ -294,3 +294,55 @@ fn recording_and_csv_as_other_tools_read_them() {
         "wall-clock log_time column present"
     );
 }
+
+/// Share of the route checked at `label` (`1″`, `30″`) in a run's metrics.
+fn share(r: &voltwake_sim::runner::RunReport, label: &str) -> f64 {
+    r.metrics["terrain_coverage_by_resolution"]
+        .as_array()
+        .expect("terrain_coverage_by_resolution")
+        .iter()
+        .filter(|c| c["resolution"] == label)
+        .map(|c| c["fraction"].as_f64().unwrap())
+        .sum()
+}
+
+#[test]
+fn la_scenes_are_fully_covered_by_the_terrain_mosaic() {
+    // The five LA scenes use the 1″ tiles (34–35° N and 33–34° N, 119–118° W) and the 30″
+    // GMTED2010 grid (all of the area): every route is checked in full, and the per-resolution
+    // shares add up to the total.
+    for name in [
+        "kvny_ktoa",
+        "kpoc_kwjf_direct",
+        "kpoc_kwjf_west",
+        "kemt_kwjf_direct",
+        "local_training",
+    ] {
+        let r = run_scene(name, &[]);
+        let cov = metric(&r, "terrain_coverage");
+        let (fine, coarse) = (share(&r, "1″"), share(&r, "30″"));
+        println!(
+            "{name}: coverage {cov:.4} (1″ {fine:.3}, 30″ {coarse:.3}), min AGL {:.0} m over {}",
+            metric(&r, "min_agl_m"),
+            r.metrics["min_agl_resolution"]
+        );
+        assert!(cov > 0.9999, "{name}: {cov}");
+        assert!((fine + coarse - cov).abs() < 1e-9, "{name}");
+        assert!(metric(&r, "terrain_unchecked_fraction") < 1e-4, "{name}");
+        // A minimum read on the 30″ grid carries the warning, and only then.
+        let on_coarse = r.metrics["min_agl_resolution"] == "30″";
+        assert_eq!(
+            r.metrics["min_agl_warning"].is_string(),
+            on_coarse,
+            "{name}"
+        );
+        match name {
+            // KVNY (34.21 N 118.49 W) to KTOA (33.80 N 118.34 W) lies west of 118° W, inside the
+            // two 1″ tiles; only their water voids could fall through to 30″.
+            "kvny_ktoa" => assert!(fine > 0.95 && !on_coarse, "{fine}"),
+            // Brackett (117.78 W) is east of 118° W, where only the 30″ grid has data.
+            "kpoc_kwjf_direct" | "kpoc_kwjf_west" => assert!(coarse > 0.05, "{name}: {coarse}"),
+            _ => {}
+        }
+    }
+}
