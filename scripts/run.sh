@@ -10,9 +10,12 @@ cd "$root"
 VOLTWAKE_SKIP_PEERS=1 . scripts/setup.sh
 scene=scenes/kvny_ktoa.toml
 if [ "${1:-}" != "--headless" ] && { [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; }; then
-  cargo build --release -p voltwake-studio -p voltwake
+  # One package selection per profile: `cargo run -p X` after `cargo build -p X -p Y` resolves
+  # other features and rebuilds much of the graph; building and running the same selection does not.
+  cargo build --release -p voltwake-studio
   exec cargo run --quiet --release -p voltwake-studio -- --scene "$scene" --run
 fi
 mkdir -p out
+cargo build --release -p voltwake
 cargo run --quiet --release -p voltwake -- run "$scene" --save out/kvny_ktoa.rrd --metrics out/kvny_ktoa.metrics.json --csv out/kvny_ktoa.csv
 echo "open it with: .venv/bin/rerun out/kvny_ktoa.rrd"

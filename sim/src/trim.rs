@@ -439,11 +439,10 @@ mod tests {
         );
         // Lift = weight (less the thrust's vertical part), drag = thrust·cos α.
         assert!((q * s * cl + thrust * alpha.sin() - w).abs() < 1e-6 * w);
-        // The bare SPEC polar at CL = W/(q·S) gives D = q·S·(CD0 + K·CL²) ≈ 540 N at 90 kt; trim
-        // adds the elevator drag (CDδe·|δe|), a few per cent.
+        // The bare polar at CL = W/(q·S) gives D = q·S·(CD0 + K·CL²); trim adds the elevator drag
+        // (CDδe·|δe|), a few per cent.
         let cl_w = w / (q * s);
         let d_polar = q * s * (a.cd0 + a.k_induced * cl_w * cl_w);
-        assert!((d_polar - 540.0).abs() < 10.0, "{d_polar}");
         assert!(
             thrust > d_polar && thrust < 1.08 * d_polar,
             "{thrust} vs {d_polar}"

@@ -28,7 +28,7 @@ fn set(path: &str, v: toml::Value) -> SetOverride {
 }
 
 /// A synthetic identification flight ("test card") around one field, no terrain: MCP and
-/// fixed-rate climbs, cruises at 70–95 KIAS, idle and powered descents, a turn, and the
+/// fixed-rate climbs, cruises at 70–90 KIAS, idle and powered descents, a turn, and the
 /// transitions between them.
 fn test_card(dir: &Path) -> PathBuf {
     let seg = |t: &str, body: &str| {
@@ -52,7 +52,9 @@ fn test_card(dir: &Path) -> PathBuf {
             "climb",
             "airspeed_kias = 80.0\nclimb_rate_fpm = 400.0\nto_alt_ft = 5000.0",
         ),
-        ("cruise", "airspeed_kias = 95.0\nduration_s = 120.0"),
+        // 90 KIAS at 5,000 ft: on an ISA+20 day the 2,500-rpm limit of the fixed-pitch
+        // propeller leaves too little power for 95 KIAS there (a limit of the aircraft).
+        ("cruise", "airspeed_kias = 90.0\nduration_s = 120.0"),
         (
             "descend",
             "airspeed_kias = 90.0\ndescent_rate_fpm = 500.0\nto_alt_ft = 3500.0",
@@ -140,7 +142,9 @@ fn surrogate_scene_reproduces_the_physics_final_soc_of_an_unseen_mission() {
             "aircraft.motor.surrogate",
             &["torque_nm", "rpm", "soc", "battery_temp_c", "motor_temp_c"],
             "motor_current_a",
-            3,
+            // The motor's heat is this current × the bus voltage less the shaft power: a
+            // small difference of large numbers, so the current needs the finer fit.
+            4,
             Some("torque_nm>0"),
         ),
         (

@@ -35,9 +35,12 @@ fn kvny_ktoa_commute() {
     // Mean speed over ground is between 75 and 100 KTAS-ish (the trim speeds flown).
     let v = d / t;
     assert!((34.0..52.0).contains(&v), "{v} m/s");
-    // Energy: ≈ 35 kW at 90 KCAS (SPEC) for most of 20 min plus a climb: 9–15 kWh.
+    // Energy, from the handbook (reference_performance.toml): the climb from ≈ 800 ft to
+    // 4,500 ft at its 48 kW and ≈ 650 fpm takes ≈ 5.7 min (4.6 kWh); ≈ 10 min of 90 KIAS cruise
+    // at 33–35 kW (the level-flight table) adds 5.5–6 kWh, the idle descents take ≈ 2 min at
+    // almost nothing: 7–13 kWh allows for the route's exact lengths.
     let e = metric(&r, "energy_used_kwh");
-    assert!((9.0..15.0).contains(&e), "{e} kWh");
+    assert!((7.0..13.0).contains(&e), "{e} kWh");
     // SOC drop × usable capacity (22.0 kWh, SPEC: 2 × 11.0 kWh) matches the energy drawn
     // within 10 % (the usable capacity is at the pack's mean voltage, not its present one).
     let soc = metric(&r, "final_soc");
@@ -49,9 +52,10 @@ fn kvny_ktoa_commute() {
     let cov = metric(&r, "terrain_coverage");
     assert!(cov > 0.9999, "{cov}");
     assert!(metric(&r, "min_agl_m") > 0.0);
-    // Golden values (regression, in addition to the above): 1102 s, SOC 0.528, 11.4 kWh.
-    assert!((t - 1102.0).abs() < 20.0, "golden flight time {t}");
-    assert!((soc - 0.528).abs() < 0.01, "golden final SOC {soc}");
+    // Golden values (regression, in addition to the above; the calibrated Velis of 2026-12-19):
+    // 1095.8 s, SOC 0.588, 8.86 kWh.
+    assert!((t - 1095.8).abs() < 20.0, "golden flight time {t}");
+    assert!((soc - 0.588).abs() < 0.01, "golden final SOC {soc}");
 }
 
 #[test]

@@ -636,7 +636,9 @@ impl FixedWingPowertrain for SurrogateChain {
                 };
                 // The rated continuous speed caps it too (as the physics chain).
                 let w_mc = self.motor.max_continuous_speed_rad_s();
-                let q = if self.omega_for_torque(q, v, rho, &mut sig) > w_mc {
+                let q = if self.model(Slot::Propeller).is_none() {
+                    q.min(self.prop.point(w_mc, v, rho).torque_nm.max(0.0))
+                } else if self.omega_for_torque(q, v, rho, &mut sig) > w_mc {
                     let (mut lo, mut hi) = (0.0, q);
                     for _ in 0..50 {
                         let m = 0.5 * (lo + hi);
