@@ -1,7 +1,8 @@
 //! `voltwake mission-calc VEHICLE --json OUT.json`: the lift+cruise mission calculator
 //! (see `voltwake_sim::mission::evtol_calc`). Trims each mission element of the vehicle asset
 //! and writes `{"elements": [{"name", "le_rotor_power_kw", "te_rotor_power_kw",
-//! "pusher_power_kw", "duration_s", "energy_kwh"}]}`; prints the table.
+//! "pusher_power_kw", "duration_s", "energy_kwh"}], "drag_build_up": [{"name", "flat_plate_m2",
+//! "source"}]}`; prints the table and the asset's forward-flight drag build-up.
 
 use anyhow::Context;
 use std::path::PathBuf;
@@ -53,8 +54,29 @@ pub fn run(args: &MissionCalcArgs) -> anyhow::Result<()> {
             r.energy_kwh
         );
     }
+    let build = af.parasite_build_up();
+    println!("\nforward-flight parasite drag build-up (D/q):");
+    for (name, f, _) in &build {
+        println!("  {name:<56} {f:>8.4} m²");
+    }
+    println!(
+        "  {:<56} {:>8.4} m²",
+        "total",
+        build.iter().map(|c| c.1).sum::<f64>()
+    );
     if let Some(out) = &args.json {
-        let v = serde_json::json!({ "vehicle": af.asset.name, "mass_kg": mass, "elements": rows });
+        let drag: Vec<_> = build
+            .iter()
+            .map(|(name, f, source)| {
+                serde_json::json!({ "name": name, "flat_plate_m2": f, "source": source })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "vehicle": af.asset.name,
+            "mass_kg": mass,
+            "elements": rows,
+            "drag_build_up": drag,
+        });
         voltwake_sim::assets::write_atomic(out, serde_json::to_string_pretty(&v)?.as_bytes())
             .with_context(|| format!("writing {}", out.display()))?;
         println!("wrote {}", out.display());

@@ -18,10 +18,12 @@ fn airframe() -> LiftCruiseAirframe {
 }
 
 /// Hand calculation (Leishman 2006 eq. 2.42, 2.23): per-rotor thrust `T = (W + D_v)/(8·cos cant)`,
+/// split between the leading- and trailing-edge rotors by the moment balance about the CG
+/// (`T_LE·x_LE = T_TE·|x_TE|`),
 /// induced velocity `v_i = −Vc/2 + √(Vc²/4 + T/(2ρA))`, power `P = T·(Vc + κ·v_i) +
 /// ρA(ΩR)³·σCd0/8·(1 − r0⁴)`, with the vertical drag of the airframe
 /// `D_v = ½ρVc²·(f_v + 1.8·(S_wing + S_htail))` (flat plates normal to the flow).
-fn momentum_rotor_power_w(af: &LiftCruiseAirframe, rho: f64, vc: f64) -> f64 {
+fn momentum_rotor_power_w(af: &LiftCruiseAirframe, rho: f64, vc: f64, fore: bool) -> f64 {
     let a = &af.asset;
     let b = &a.lift_rotor;
     let w = a.mass.mass_kg * G0_MPS2;
@@ -30,7 +32,9 @@ fn momentum_rotor_power_w(af: &LiftCruiseAirframe, rho: f64, vc: f64) -> f64 {
         * vc
         * vc
         * (a.fuselage.vertical_flat_plate_m2 + 1.8 * (a.wing.area_m2 + a.htail.area_m2));
-    let t = (w + d_v) / (8.0 * 5f64.to_radians().cos());
+    let t_mean = (w + d_v) / (8.0 * 5f64.to_radians().cos());
+    let (x_le, x_te) = (a.rotors[0].x_m, -a.rotors[4].x_m);
+    let t = 2.0 * t_mean * if fore { x_te } else { x_le } / (x_le + x_te);
     let area = std::f64::consts::PI * b.radius_m * b.radius_m;
     let vi = -vc / 2.0 + (vc * vc / 4.0 + t / (2.0 * rho * area)).sqrt();
     let vt = a.lift_rotor.rpm * std::f64::consts::TAU / 60.0 * b.radius_m;
@@ -67,28 +71,39 @@ fn lift_cruise_mission_elements_match_momentum_theory() {
         ("vertical_descent_125fpm", -125.0, 25.0),
     ] {
         let rho = atm.at(ft_to_m(alt_ft)).density_kg_m3;
-        let hand = momentum_rotor_power_w(&af, rho, fpm_to_mps(fpm)) / 1000.0;
         let r = get(n);
-        for (which, p) in [("LE", r.le_rotor_power_kw), ("TE", r.te_rotor_power_kw)] {
+        for (which, p, fore) in [
+            ("LE", r.le_rotor_power_kw, true),
+            ("TE", r.te_rotor_power_kw, false),
+        ] {
+            let hand = momentum_rotor_power_w(&af, rho, fpm_to_mps(fpm), fore) / 1000.0;
             assert!(
                 (p - hand).abs() < 0.01 * hand,
                 "{n} {which}: {p:.2} kW vs momentum theory {hand:.2} kW"
             );
         }
-        // the pusher turns at constant speed at zero thrust: profile power only (≈ 4–8 kW)
+        // the pusher turns at constant speed at zero thrust: profile power only, at least the
+        // constant-cd0 part σ·Cd0/8·ρA(ΩR)³·(1 − r0⁴) (the cd2·α² of its twisted blade adds)
+        let pu = &af.asset.pusher;
+        let vt = pu.rpm * std::f64::consts::TAU / 60.0 * pu.radius_m;
+        let area = std::f64::consts::PI * pu.radius_m * pu.radius_m;
+        let sigma = pu.blades as f64 * pu.chord_m / (std::f64::consts::PI * pu.radius_m);
+        let p0 = rho * area * vt.powi(3) * sigma * pu.cd0 / 8.0 * (1.0 - pu.root_cutout.powi(4));
         assert!(
-            r.pusher_power_kw.abs() < 10.0,
-            "{n}: pusher {}",
-            r.pusher_power_kw
+            r.pusher_power_kw * 1000.0 >= p0 && r.pusher_power_kw * 1000.0 < 1.5 * p0,
+            "{n}: pusher {} kW, profile closed form {} kW",
+            r.pusher_power_kw,
+            p0 / 1000.0
         );
     }
-    // figure of merit in hover: ideal power over actual, the 0.6–0.8 band of real rotors
+    // figure of merit in hover: ideal power over actual, inside the band of real rotors (the
+    // reference study's Table 1, to which κ is fitted, implies FM ≈ 0.82)
     let h = get("hover");
     let w = af.asset.mass.mass_kg * G0_MPS2;
     let t = w / 8.0 / 5f64.to_radians().cos();
     let a_disk = std::f64::consts::PI * 1.524f64.powi(2);
     let fm = t.powf(1.5) / (2.0 * 1.225 * a_disk).sqrt() / (h.le_rotor_power_kw * 1000.0);
-    assert!((0.65..0.8).contains(&fm), "FM {fm}");
+    assert!((0.65..0.85).contains(&fm), "FM {fm}");
     // climb costs more than hover, descent less
     assert!(
         get("vertical_climb_500fpm").le_rotor_power_kw
@@ -116,8 +131,7 @@ fn lift_cruise_mission_elements_match_momentum_theory() {
         let q = 0.5 * rho * v * v;
         let ar = a.wing.span_m.powi(2) / a.wing.area_m2;
         let cl = w / (q * a.wing.area_m2);
-        let f = a.fuselage.flat_plate_m2
-            + a.fuselage.misc_flat_plate_m2
+        let f = a.drag.iter().map(|d| d.flat_plate_m2).sum::<f64>()
             + a.wing.cd0 * a.wing.area_m2
             + a.htail.cd0 * a.htail.area_m2
             + a.vtail.cd0 * a.vtail.area_m2;

@@ -44,6 +44,10 @@ pub struct LiftCruiseAsset {
     pub htail: TailData,
     pub vtail: TailData,
     pub fuselage: FuselageData,
+    /// Parasite drag build-up in forward flight of everything but the wing's and the tails' own
+    /// profile drag (which their `cd0` carry): one named entry per component, with how it was
+    /// derived. The airframe sums them into one flat plate at the CG.
+    pub drag: Vec<DragComponent>,
     pub controls: ControlSurfaceData,
     pub gear: GearData,
     pub mission: MissionData,
@@ -97,7 +101,13 @@ pub struct WingData {
     pub cl_alpha_per_rad: f64,
     pub cl_max: f64,
     pub cd0: f64,
+    /// How `cd0` was derived (shown in the drag build-up of the validation report).
+    #[serde(default)]
+    pub cd0_source: String,
     pub oswald: f64,
+    /// How `oswald` was derived.
+    #[serde(default)]
+    pub oswald_source: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -111,18 +121,34 @@ pub struct TailData {
     pub cl_alpha_per_rad: f64,
     pub cl_max: f64,
     pub cd0: f64,
+    /// How `cd0` was derived.
+    #[serde(default)]
+    pub cd0_source: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FuselageData {
-    /// Fuselage equivalent flat-plate area (forward flight), m².
-    pub flat_plate_m2: f64,
-    /// Booms, nacelles, stopped rotors, gear and interference, m² (forward flight).
-    pub misc_flat_plate_m2: f64,
-    /// Side and vertical flat-plate areas of the fuselage and booms, m².
+    /// Side and vertical flat-plate areas of the fuselage and booms, m² (the forward-flight
+    /// parasite drag is the `[[drag]]` build-up).
     pub side_flat_plate_m2: f64,
     pub vertical_flat_plate_m2: f64,
+}
+
+/// One component of the forward-flight parasite drag build-up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragComponent {
+    pub name: String,
+    /// Equivalent flat-plate area D/q, m².
+    pub flat_plate_m2: f64,
+    /// How the value was obtained (citation, or the derivation with its inputs).
+    pub source: String,
+}
+
+/// Drag of an equivalent flat plate `f` (m²) at density `rho` and speed `v`: `½ρV²·f`, N.
+pub fn flat_plate_drag_n(flat_plate_m2: f64, rho_kg_m3: f64, speed_mps: f64) -> f64 {
+    0.5 * rho_kg_m3 * speed_mps * speed_mps * flat_plate_m2
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -271,6 +297,36 @@ impl LiftCruiseAirframe {
                 ));
             }
         }
+        if asset.drag.is_empty() {
+            return Err(err(
+                "drag".into(),
+                "list the parasite drag build-up as [[drag]] entries (at least the fuselage)"
+                    .into(),
+            ));
+        }
+        for (i, d) in asset.drag.iter().enumerate() {
+            if d.name.trim().is_empty() {
+                return Err(err(format!("drag[{i}].name"), "must not be empty".into()));
+            }
+            if asset.drag[..i].iter().any(|o| o.name == d.name) {
+                return Err(err(
+                    format!("drag[{i}].name"),
+                    format!("`{}` is listed twice", d.name),
+                ));
+            }
+            if !(d.flat_plate_m2.is_finite() && d.flat_plate_m2 >= 0.0) {
+                return Err(err(
+                    format!("drag[{i}].flat_plate_m2"),
+                    format!("must be a number ≥ 0, got {}", d.flat_plate_m2),
+                ));
+            }
+            if d.source.trim().is_empty() {
+                return Err(err(
+                    format!("drag[{i}].source"),
+                    format!("say how `{}` was derived", d.name),
+                ));
+            }
+        }
         if asset.rotors.len() != N_ROTORS {
             return Err(err(
                 "rotors".into(),
@@ -415,12 +471,12 @@ impl LiftCruiseAirframe {
         let fv = Vector3::new(fv_xz.x, fv_xz.z, 0.0);
         w.force_body_n += fv;
         w.moment_body_nm += pv.cross(&fv);
-        // fuselage, booms and the rest: anisotropic flat plate at the CG
+        // fuselage, booms and the rest (the drag build-up): anisotropic flat plate at the CG
         let v = air.vel_air_body_mps;
         let f = &a.fuselage;
         let half_rho = 0.5 * rho;
         w.force_body_n += Vector3::new(
-            -half_rho * (f.flat_plate_m2 + f.misc_flat_plate_m2) * v.x * v.x.abs(),
+            -half_rho * self.body_flat_plate_m2() * v.x * v.x.abs(),
             -half_rho * f.side_flat_plate_m2 * v.y * v.y.abs(),
             -half_rho * f.vertical_flat_plate_m2 * v.z * v.z.abs(),
         );
@@ -428,9 +484,50 @@ impl LiftCruiseAirframe {
     }
 
     /// Parasite drag area in forward flight of everything but the wing's and tails' own
-    /// profile drag, m².
+    /// profile drag: the sum of the `[[drag]]` build-up, m².
     pub fn body_flat_plate_m2(&self) -> f64 {
-        self.asset.fuselage.flat_plate_m2 + self.asset.fuselage.misc_flat_plate_m2
+        self.asset.drag.iter().map(|d| d.flat_plate_m2).sum()
+    }
+
+    /// The whole parasite build-up: the wing's and the tails' profile drag (`cd0·S`) and the
+    /// `[[drag]]` components, as (name, D/q m², source).
+    pub fn parasite_build_up(&self) -> Vec<(String, f64, String)> {
+        let a = &self.asset;
+        let mut out = vec![
+            (
+                "wing profile (wing.cd0 × S)".to_owned(),
+                a.wing.cd0 * a.wing.area_m2,
+                a.wing.cd0_source.clone(),
+            ),
+            (
+                "horizontal tail profile (htail.cd0 × S)".to_owned(),
+                a.htail.cd0 * a.htail.area_m2,
+                a.htail.cd0_source.clone(),
+            ),
+            (
+                "vertical tail profile (vtail.cd0 × S)".to_owned(),
+                a.vtail.cd0 * a.vtail.area_m2,
+                a.vtail.cd0_source.clone(),
+            ),
+        ];
+        out.extend(
+            a.drag
+                .iter()
+                .map(|d| (d.name.clone(), d.flat_plate_m2, d.source.clone())),
+        );
+        out
+    }
+
+    /// Total parasite D/q in forward flight (wing and tail profile + build-up), m².
+    pub fn parasite_flat_plate_m2(&self) -> f64 {
+        self.parasite_build_up().iter().map(|c| c.1).sum()
+    }
+
+    /// Induced drag of the wing at lift `lift_n` and dynamic pressure `q_pa` (Oswald `e`):
+    /// `D_i = L²/(q·π·b²·e)`, N.
+    pub fn induced_drag_n(&self, lift_n: f64, q_pa: f64) -> f64 {
+        let w = &self.asset.wing;
+        lift_n * lift_n / (q_pa * std::f64::consts::PI * w.span_m * w.span_m * w.oswald)
     }
 }
 
@@ -506,5 +603,151 @@ mod tests {
             "{lift} vs {}",
             cl * q * 10.0
         );
+    }
+
+    fn asset() -> LiftCruiseAirframe {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../assets/aircraft/lift_cruise.toml");
+        let a: LiftCruiseAsset = crate::assets::load_toml(&p).unwrap();
+        LiftCruiseAirframe::new(a, "lift_cruise.toml").unwrap()
+    }
+
+    /// A flat plate of 0.5 m² at 40 m/s in air of 1.225 kg/m³: D = ½·1.225·1600·0.5 = 490 N.
+    #[test]
+    fn flat_plate_drag_is_half_rho_v_squared_f() {
+        assert!((flat_plate_drag_n(0.5, 1.225, 40.0) - 490.0).abs() < 1e-9);
+        assert_eq!(flat_plate_drag_n(0.0, 1.225, 40.0), 0.0);
+    }
+
+    /// The airframe's body drag is the sum of the asset's `[[drag]]` entries, read here from the
+    /// file's text independently of the asset types, and the x-force it adds at zero incidence is
+    /// ½ρV²·Σf (difference between the airframe with and without the build-up).
+    #[test]
+    fn drag_build_up_sums_to_the_listed_components() {
+        let af = asset();
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../assets/aircraft/lift_cruise.toml"),
+        )
+        .unwrap();
+        let v: toml::Table = toml::from_str(&text).unwrap();
+        let entries = v["drag"].as_array().unwrap();
+        assert!(entries.len() >= 5, "fuselage, booms, hubs, blades, gear, …");
+        let sum: f64 = entries
+            .iter()
+            .map(|e| e["flat_plate_m2"].as_float().unwrap())
+            .sum();
+        assert!((af.body_flat_plate_m2() - sum).abs() < 1e-12);
+        // the fuselage keeps its published figure, 1.67 ft²
+        let fus = entries
+            .iter()
+            .find(|e| e["name"].as_str() == Some("fuselage"))
+            .unwrap();
+        assert!((fus["flat_plate_m2"].as_float().unwrap() - 1.67 * 0.3048f64.powi(2)).abs() < 1e-3);
+        // the full parasite list adds the wing's and tails' cd0·S
+        let a = &af.asset;
+        let lifting = a.wing.cd0 * a.wing.area_m2
+            + a.htail.cd0 * a.htail.area_m2
+            + a.vtail.cd0 * a.vtail.area_m2;
+        assert!((af.parasite_flat_plate_m2() - (sum + lifting)).abs() < 1e-12);
+        // force: with and without the build-up, at 50 m/s along x (no body rates)
+        let air = AirframeAir {
+            vel_air_body_mps: Vector3::new(50.0, 0.0, 0.0),
+            omega_body_rad_s: Vector3::zeros(),
+            rho_kg_m3: 1.2,
+        };
+        let with = af.aero_wrench(&air, &SurfaceDeflections::default());
+        let mut bare = af.clone();
+        for d in &mut bare.asset.drag {
+            d.flat_plate_m2 = 0.0;
+        }
+        let without = bare.aero_wrench(&air, &SurfaceDeflections::default());
+        let d = without.force_body_n.x - with.force_body_n.x;
+        let expect = 0.5 * 1.2 * 2500.0 * sum;
+        assert!((d - expect).abs() < 1e-9 * expect, "{d} vs {expect}");
+        assert!((with.force_body_n.z - without.force_body_n.z).abs() < 1e-9);
+    }
+
+    /// A build-up entry without a source, with a negative area or listed twice is refused with
+    /// the file and the field named.
+    #[test]
+    fn drag_entries_are_checked() {
+        let af = asset();
+        let mut a = af.asset.clone();
+        a.drag[1].source = " ".into();
+        let e = LiftCruiseAirframe::new(a, "lc.toml").unwrap_err();
+        assert_eq!(e.field, "drag[1].source");
+        let mut a = af.asset.clone();
+        a.drag[0].flat_plate_m2 = -0.1;
+        let e = LiftCruiseAirframe::new(a, "lc.toml").unwrap_err();
+        assert_eq!(e.field, "drag[0].flat_plate_m2");
+        assert!(
+            e.to_string()
+                .starts_with("lc.toml: field `drag[0].flat_plate_m2`")
+        );
+        let mut a = af.asset.clone();
+        a.drag[2].name = a.drag[0].name.clone();
+        assert_eq!(
+            LiftCruiseAirframe::new(a, "lc.toml").unwrap_err().field,
+            "drag[2].name"
+        );
+    }
+
+    /// The pusher's profile power at zero thrust from the blade-element model equals the closed
+    /// form `P0 = σ·Cd0/8·ρA(ΩR)³·(1 − r0⁴)` for an untwisted blade at zero pitch (every section
+    /// at α = 0, so cd = Cd0; Leishman 2006 eq. 2.39 integrated from the root cut-out); the
+    /// asset's twisted pusher trimmed to zero thrust draws more (its sections work at ±α, cd2·α²).
+    #[test]
+    fn pusher_zero_thrust_profile_power_matches_closed_form() {
+        use crate::airframe::rotor::{InflowModel, Rotor, RotorOperating};
+        let af = asset();
+        let rho = 1.225;
+        let mut p = af.asset.pusher.clone();
+        p.twist_deg = 0.0;
+        let rotor = Rotor::new(p.clone(), InflowModel::Uniform).unwrap();
+        let frame = af.installs[PUSHER].frame;
+        let omega = p.rpm * std::f64::consts::TAU / 60.0;
+        let op = RotorOperating {
+            omega_rad_s: omega,
+            collective_rad: 0.0,
+            hub_vel_air_body_mps: Vector3::zeros(),
+            rho_kg_m3: rho,
+        };
+        let l = rotor.loads_uniform(&op, &frame).0;
+        let vt = omega * p.radius_m;
+        let area = std::f64::consts::PI * p.radius_m.powi(2);
+        let sigma = p.blades as f64 * p.chord_m / (std::f64::consts::PI * p.radius_m);
+        let p0 = sigma * p.cd0 / 8.0 * rho * area * vt.powi(3) * (1.0 - p.root_cutout.powi(4));
+        assert!(l.thrust_n.abs() < 1e-3, "{}", l.thrust_n);
+        assert!(
+            (l.power_w - p0).abs() < 1e-6 * p0,
+            "BE {} W vs closed form {p0} W",
+            l.power_w
+        );
+        // the real (twisted) pusher at the collective that zeroes its thrust
+        let real = Rotor::new(af.asset.pusher.clone(), InflowModel::Uniform).unwrap();
+        let thrust = |c: f64| {
+            real.loads_uniform(
+                &RotorOperating {
+                    collective_rad: c,
+                    ..op
+                },
+                &frame,
+            )
+            .0
+        };
+        let (mut lo, mut hi) = (-0.3, 0.3);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if thrust(mid).thrust_n > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let z = thrust(0.5 * (lo + hi));
+        assert!(z.thrust_n.abs() < 1.0, "{}", z.thrust_n);
+        let p0_real = p0; // same σ, Cd0, R, Ω, r0
+        assert!(z.power_w > p0_real, "{} W ≤ {p0_real} W", z.power_w);
     }
 }
