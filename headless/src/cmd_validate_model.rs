@@ -4,11 +4,19 @@
 //! when a row is outside its tolerance (see `voltwake_sim::validation`). `--fit` first runs the
 //! calibration and prints the fitted parameters with the rows they were fitted to (the assets are
 //! not changed; the report then shows the fitted model).
+//!
+//! The asset's `kind` picks the validation: `fixed_wing` (above) or `lift_cruise` (the mission
+//! calculator's elements against the reference study's table, with the drag build-up; see
+//! `voltwake_sim::validation::lift_cruise`).
 
 use anyhow::Context;
 use std::path::PathBuf;
+use voltwake_sim::validation::asset_kind;
 use voltwake_sim::validation::fit::{StageResult, fit_aero, fit_battery, fit_chain};
-use voltwake_sim::validation::plots::write_plots;
+use voltwake_sim::validation::lift_cruise::{
+    LiftCruiseReference, QUANTITIES, evaluate as lc_evaluate, load_lift_cruise,
+};
+use voltwake_sim::validation::plots::{elements_png, write_plots};
 use voltwake_sim::validation::reference::FixedWingReference;
 use voltwake_sim::validation::report::{
     Report, Status, default_reference_path, evaluate, load_fixed_wing, to_markdown,
@@ -99,31 +107,13 @@ fn print_stage(s: &StageResult) {
     }
 }
 
-/// Run the validation; returns the report (the caller exits non-zero on failures).
-pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
-    let reference_path = args
-        .reference
-        .clone()
-        .unwrap_or_else(|| default_reference_path(&args.asset));
-    let reference = FixedWingReference::load(&reference_path)?;
-    let (airframe, chain) = load_fixed_wing(&args.asset)?;
-    let mut model = SteadyModel::new(airframe, chain, reference.mass_kg);
-    if args.fit {
-        print_stage(&fit_chain(&mut model, &reference).map_err(anyhow::Error::msg)?);
-        print_stage(&fit_aero(&mut model, &reference, args.fit_iters));
-        print_stage(
-            &fit_battery(&mut model, &reference, args.fit_iters).map_err(anyhow::Error::msg)?,
-        );
-    }
-    let mut report = evaluate(&model, &reference);
-    report.asset = args.asset.clone();
-    report.reference_path = reference_path.clone();
+fn print_rows(report: &Report, quiet: bool) {
     println!(
         "{:<14} {:<62} {:>16} {:>22} {:>10} {:>8}",
         "group", "condition", "reference", "model", "error", "status"
     );
     for r in &report.rows {
-        if args.quiet && r.status != Status::Fail {
+        if quiet && r.status != Status::Fail {
             continue;
         }
         println!(
@@ -144,6 +134,9 @@ pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
         report.count(Status::Disagrees),
         report.count(Status::Info)
     );
+}
+
+fn report_path(args: &ValidateModelArgs) -> (String, Option<PathBuf>) {
     let stem = args
         .asset
         .file_stem()
@@ -154,6 +147,82 @@ pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
         Some(p) => Some(PathBuf::from(p)),
         None => Some(PathBuf::from("docs/validation").join(format!("{stem}.md"))),
     };
+    (stem, out)
+}
+
+/// The lift+cruise validation: the mission calculator against the reference study's table.
+fn run_lift_cruise(args: &ValidateModelArgs, reference_path: PathBuf) -> anyhow::Result<Report> {
+    if args.fit || args.sweep.is_some() {
+        anyhow::bail!(
+            "--fit and --sweep are implemented for fixed-wing assets; the lift+cruise parameters \
+             fitted to the reference rows are stated in {} beside each parameter",
+            args.asset.display()
+        );
+    }
+    let reference = LiftCruiseReference::load(&reference_path)?;
+    let af = load_lift_cruise(&args.asset)?;
+    let (mut report, elements) = lc_evaluate(&af, &reference)?;
+    report.asset = args.asset.clone();
+    report.reference_path = reference_path;
+    print_rows(&report, args.quiet);
+    let (stem, out) = report_path(args);
+    if let Some(md) = out {
+        let dir = md
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let refs: Vec<(String, usize, f64)> = reference
+            .rows
+            .iter()
+            .filter_map(|r| {
+                let k = QUANTITIES.iter().position(|q| *q == r.quantity)?;
+                Some((r.element.clone(), k, r.value))
+            })
+            .collect();
+        let png = elements_png(&report.aircraft, &elements, &refs).map_err(anyhow::Error::msg)?;
+        let name = format!("{stem}_elements.png");
+        let path = dir.join(&name);
+        voltwake_sim::assets::write_atomic(&path, &png)
+            .with_context(|| format!("writing {}", path.display()))?;
+        let plots = vec![(
+            name,
+            "Shaft power per mission element: model against the reference study's Table 1"
+                .to_owned(),
+        )];
+        let sources: Vec<(String, String)> = reference.sources.clone().into_iter().collect();
+        let text = to_markdown(&report, &plots, &sources);
+        voltwake_sim::assets::write_atomic(&md, text.as_bytes())
+            .with_context(|| format!("writing {}", md.display()))?;
+        println!("wrote {} and {} plots", md.display(), plots.len());
+    }
+    Ok(report)
+}
+
+/// Run the validation; returns the report (the caller exits non-zero on failures).
+pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
+    let reference_path = args
+        .reference
+        .clone()
+        .unwrap_or_else(|| default_reference_path(&args.asset));
+    if asset_kind(&args.asset)? == "lift_cruise" {
+        return run_lift_cruise(args, reference_path);
+    }
+    let reference = FixedWingReference::load(&reference_path)?;
+    let (airframe, chain) = load_fixed_wing(&args.asset)?;
+    let mut model = SteadyModel::new(airframe, chain, reference.mass_kg);
+    if args.fit {
+        print_stage(&fit_chain(&mut model, &reference).map_err(anyhow::Error::msg)?);
+        print_stage(&fit_aero(&mut model, &reference, args.fit_iters));
+        print_stage(
+            &fit_battery(&mut model, &reference, args.fit_iters).map_err(anyhow::Error::msg)?,
+        );
+    }
+    let mut report = evaluate(&model, &reference);
+    report.asset = args.asset.clone();
+    report.reference_path = reference_path.clone();
+    print_rows(&report, args.quiet);
+    let (stem, out) = report_path(args);
     if let Some(md) = out {
         let dir = md
             .parent()

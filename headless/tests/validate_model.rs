@@ -129,3 +129,86 @@ fn a_bad_reference_file_names_the_file_and_field() {
     );
     assert!(out.contains("no_such_source"), "{out}");
 }
+
+/// The lift+cruise: `validate-model` detects the vehicle class from the asset's `kind` and runs
+/// the mission calculator against the reference study's Table 1 rows
+/// (`assets/aircraft/lift_cruise/reference_performance.toml`): no gated row fails, the other
+/// elements are reported as predictions, the drag build-up is listed, and the PNG is written.
+#[test]
+fn lift_cruise_model_is_inside_its_calibration_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("lift_cruise.md");
+    let o = voltwake(
+        &[
+            "validate-model",
+            "assets/aircraft/lift_cruise.toml",
+            "--report",
+            report.to_str().unwrap(),
+        ],
+        &repo(),
+    );
+    let out = text(&o);
+    assert!(o.status.success(), "validation failed:\n{out}");
+    assert!(out.contains(" 0 fail"), "{out}");
+    let md = std::fs::read_to_string(&report).unwrap();
+    for group in [
+        "## calibration (reference Table 1)",
+        "## predictions (no reference value)",
+        "## forward-flight drag build-up (D/q)",
+    ] {
+        assert!(md.contains(group), "report lacks {group}");
+    }
+    for element in [
+        "vertical_climb_350fpm",
+        "vertical_climb_500fpm",
+        "forward_climb_80kt_200fpm",
+        "cruise_120kt",
+        "descent_80kt_200fpm",
+        "vertical_descent_125fpm",
+    ] {
+        assert!(
+            md.contains(element),
+            "report lacks the prediction {element}"
+        );
+    }
+    assert!(md.contains("| fuselage | — | 0.1550 m²"), "{md}");
+    let bytes = std::fs::read(dir.path().join("lift_cruise_elements.png")).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+}
+
+#[test]
+fn a_lift_cruise_row_outside_its_tolerance_fails_the_command() {
+    // The hover row of the leading-edge rotors doubled: the model cannot meet it.
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo().join("assets/aircraft/lift_cruise/reference_performance.toml");
+    let body = std::fs::read_to_string(&src).unwrap();
+    let needle = "value = 53.5";
+    assert!(
+        body.contains(needle),
+        "the reference file changed: update this test"
+    );
+    let reference = dir.path().join("reference.toml");
+    std::fs::write(&reference, body.replace(needle, "value = 107.0")).unwrap();
+    let o = voltwake(
+        &[
+            "validate-model",
+            "assets/aircraft/lift_cruise.toml",
+            "--reference",
+            reference.to_str().unwrap(),
+            "--report",
+            "-",
+            "--quiet",
+        ],
+        &repo(),
+    );
+    let out = text(&o);
+    assert!(!o.status.success(), "{out}");
+    assert!(
+        out.contains("107.0 kW"),
+        "the failing row is not shown:\n{out}"
+    );
+    assert!(
+        out.contains("1 reference row(s) outside their tolerance"),
+        "{out}"
+    );
+}

@@ -12,11 +12,14 @@
 //! - [`battery_phases`]: %SOC used by a phase, energy per 100 % SOC.
 //! - [`report`]: the comparison rows and the Markdown report.
 //! - [`plots`]: PNG plots of model against reference.
+//! - [`lift_cruise`]: the lift+cruise validation (mission calculator against the reference
+//!   study's table, drag build-up).
 //! - [`fit`]: the calibration of the parameters to named rows, on the fast longitudinal
 //!   equations of [`point_mass`].
 
 pub mod battery_phases;
 pub mod fit;
+pub mod lift_cruise;
 pub mod plots;
 pub mod point_mass;
 pub mod reference;
@@ -38,4 +41,29 @@ pub enum ValidationError {
     },
     #[error("{0}")]
     Other(String),
+}
+
+/// The `kind` of an aircraft asset file (`fixed_wing`, `lift_cruise`, …), to pick its validation.
+pub fn asset_kind(path: &std::path::Path) -> Result<String, ValidationError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| {
+        ValidationError::Asset(crate::assets::AssetError::Io {
+            file: file.clone(),
+            source,
+        })
+    })?;
+    let table: toml::Table = toml::from_str(&text).map_err(|e| ValidationError::Invalid {
+        file: file.clone(),
+        field: String::new(),
+        message: e.to_string(),
+    })?;
+    table
+        .get("kind")
+        .and_then(|v| v.as_str())
+        .map(str::to_owned)
+        .ok_or_else(|| ValidationError::Invalid {
+            file,
+            field: "kind".into(),
+            message: "missing: the asset must say its vehicle kind".into(),
+        })
 }

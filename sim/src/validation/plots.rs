@@ -302,3 +302,110 @@ pub fn write_plots(r: &Report, dir: &Path, stem: &str) -> Result<Vec<(String, St
     }
     Ok(out)
 }
+
+/// Lift+cruise: shaft power per mission element (bars: model, per leading-edge rotor, per
+/// trailing-edge rotor, pusher; crosses: the reference values where the reference gives one).
+/// `reference` holds (element, quantity index 0 LE / 1 TE / 2 pusher, kW).
+pub fn elements_png(
+    aircraft: &str,
+    elements: &[crate::mission::evtol_calc::ElementPower],
+    reference: &[(String, usize, f64)],
+) -> Result<Vec<u8>, String> {
+    let n = elements.len().max(1);
+    let y_max = elements
+        .iter()
+        .flat_map(|e| [e.le_rotor_power_kw, e.te_rotor_power_kw, e.pusher_power_kw])
+        .chain(reference.iter().map(|r| r.2))
+        .fold(1.0f64, f64::max)
+        * 1.12;
+    let names: Vec<String> = elements.iter().map(|e| e.name.clone()).collect();
+    render(|root| {
+        let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("{aircraft}: shaft power per element (bars: model, crosses: reference)"),
+                ("sans-serif", 18),
+            )
+            .margin(16)
+            .x_label_area_size(90)
+            .y_label_area_size(64)
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), 0.0f64..y_max)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+                    names[i as usize]
+                        .replace("vertical_", "vert. ")
+                        .replace("forward_", "fwd ")
+                        .replace("_200fpm", "")
+                        .replace("fpm", "")
+                        .replace("kt", " kt")
+                        .replace('_', " ")
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc(
+                "mission element (vertical rates in ft/min; forward climb and descent ±200 ft/min)",
+            )
+            .y_desc("shaft power, kW")
+            .axis_desc_style(("sans-serif", 15))
+            .label_style(("sans-serif", 12))
+            .draw()
+            .map_err(e)?;
+        let series = [
+            ("model: per leading-edge lift rotor", PALETTE[0]),
+            ("model: per trailing-edge lift rotor", PALETTE[2]),
+            ("model: pusher", PALETTE[1]),
+        ];
+        let width = 0.26;
+        for (k, (name, colour)) in series.iter().enumerate() {
+            let colour = *colour;
+            let off = (k as f64 - 1.0) * width;
+            chart
+                .draw_series(elements.iter().enumerate().map(|(i, el)| {
+                    let v = [
+                        el.le_rotor_power_kw,
+                        el.te_rotor_power_kw,
+                        el.pusher_power_kw,
+                    ][k];
+                    let x = i as f64 + off;
+                    Rectangle::new(
+                        [(x - width / 2.0, 0.0), (x + width / 2.0, v.max(0.0))],
+                        colour.filled(),
+                    )
+                }))
+                .map_err(e)?
+                .label(*name)
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 16, y + 5)], colour.filled())
+                });
+        }
+        let red = PALETTE[4];
+        let pts: Vec<(f64, f64)> = reference
+            .iter()
+            .filter_map(|(el, k, v)| {
+                let i = elements.iter().position(|e| &e.name == el)?;
+                Some((i as f64 + (*k as f64 - 1.0) * width, *v))
+            })
+            .collect();
+        chart
+            .draw_series(pts.iter().map(|p| Cross::new(*p, 8, red.stroke_width(3))))
+            .map_err(e)?
+            .label("reference (Table 1)")
+            .legend(move |(x, y)| Cross::new((x + 8, y), 6, red.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    })
+}
