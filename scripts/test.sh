@@ -28,4 +28,6 @@ else
   step cargo clippy --workspace --all-targets -- -D warnings
 fi
 step cargo test --workspace
-step cargo run --quiet -p voltwake -- check
+# The scene regression check with the `voltwake` binary the test build just made (`cargo run`
+# would resolve features without the dev-dependencies and rebuild the physics crate: ≈ 100 s).
+step "${CARGO_TARGET_DIR:-$root/target}/debug/voltwake" check
