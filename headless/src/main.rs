@@ -55,7 +55,20 @@ enum Command {
     },
 }
 
-fn main() -> Result<()> {
+/// User errors (a bad scene, a missing file, a refused request) print their message and its
+/// causes only, whatever `RUST_BACKTRACE` says: `main` returning the error would print anyhow's
+/// Debug form, a stack trace included. Internal errors (panics) keep theirs.
+fn main() -> std::process::ExitCode {
+    match run_cli() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_cli() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(a) => {

@@ -28,7 +28,14 @@ pub fn expand(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
-            out.extend(scenes_in(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?);
+            let found = scenes_in(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            if found.is_empty() {
+                anyhow::bail!(
+                    "{}: a folder with no scene files (*.toml) in it",
+                    p.display()
+                );
+            }
+            out.extend(found);
         } else {
             out.push(p.clone());
         }

@@ -116,6 +116,42 @@ fn missing_asset_is_named() {
     assert!(t.contains("no_such_aircraft.toml"), "{t}");
 }
 
+/// A user error prints its message only, even with `RUST_BACKTRACE=1` (issue 14, item 5).
+#[test]
+fn user_errors_print_no_backtrace() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no_such_scene.toml");
+    for bt in ["1", "full"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_voltwake"))
+            .args(["run", missing.to_str().unwrap()])
+            .current_dir(dir.path())
+            .env("RUST_BACKTRACE", bt)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("voltwake runs");
+        let t = text(&out);
+        assert_eq!(out.status.code(), Some(1), "{t}");
+        assert!(t.contains("no_such_scene.toml"), "{t}");
+        assert!(
+            !t.contains("stack backtrace") && !t.contains("Stack backtrace") && !t.contains("0: "),
+            "RUST_BACKTRACE={bt}: {t}"
+        );
+    }
+}
+
+/// `validate` on a folder without scenes is an error, not a silent success.
+#[test]
+fn validate_on_an_empty_folder_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let out = voltwake(&["validate", empty.to_str().unwrap()], dir.path());
+    let t = text(&out);
+    assert_eq!(out.status.code(), Some(1), "{t}");
+    assert!(t.contains("empty") && t.contains("no scene files"), "{t}");
+}
+
 #[test]
 fn untrimmable_segment_fails_without_a_recording() {
     // A climb at 3,000 ft/min is far beyond the Velis's power (≈ 550 ft/min at maximum

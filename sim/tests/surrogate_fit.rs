@@ -182,6 +182,18 @@ fn model_files_round_trip_and_are_checked() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("degree"), "{e}");
+    // An input range with min above max is refused at load (it would make the clamp panic).
+    let mut bad = json.clone();
+    let max0 = bad["input_range"]["max"][0].clone();
+    bad["input_range"]["max"][0] = bad["input_range"]["min"][0].clone();
+    bad["input_range"]["min"][0] = max0;
+    let e = SurrogateModel::from_json(&bad.to_string(), "m.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("m.json") && e.contains("`input_range`") && e.contains("is above max"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -934,6 +934,14 @@ pub fn build_with(
     ) -> Result<Box<dyn FixedWingPowertrain>, BuildError>,
 ) -> Result<FixedWingSim, BuildError> {
     let asset: FixedWingAsset = crate::assets::load_toml(asset_path)?;
+    // The same range as the scene's `sim.dt_s` (a zero step would never end the run).
+    if !(asset.dt_s.is_finite() && (1e-5..=1.0).contains(&asset.dt_s)) {
+        return Err(BuildError::Scene {
+            file: asset_path.display().to_string(),
+            field: "dt_s".into(),
+            message: format!("{} s is outside 1e-5…1 s", asset.dt_s),
+        });
+    }
     let resolve = |p: &std::path::Path| crate::assets::resolve_relative(asset_path, p);
     let airframe_path = resolve(&asset.airframe);
     let airframe: AirframeParams = crate::assets::load_toml(&airframe_path)?;

@@ -224,6 +224,15 @@ impl SurrogateModel {
                 return bad(field, "values must be finite".into());
             }
         }
+        if let Some(k) = (0..n).find(|&k| self.input_range.min[k] > self.input_range.max[k]) {
+            return bad(
+                "input_range",
+                format!(
+                    "input {k} ({}): min {} is above max {}",
+                    self.inputs[k], self.input_range.min[k], self.input_range.max[k]
+                ),
+            );
+        }
         if self.standardisation.std.iter().any(|s| *s <= 0.0) {
             return bad("standardisation.std", "values must be positive".into());
         }

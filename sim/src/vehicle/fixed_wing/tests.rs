@@ -239,3 +239,39 @@ to = "BBB"
         360.0 - wca
     );
 }
+
+/// An aircraft asset's own `dt_s` is checked as the scene's is (a zero step hung the run).
+#[test]
+fn asset_step_out_of_range_is_an_error_naming_the_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/aircraft");
+    for bad in ["0.0", "-0.05", "2.0", "nan"] {
+        let asset = dir.path().join("velis_bad_dt.toml");
+        std::fs::write(
+            &asset,
+            format!(
+                "kind = \"fixed_wing\"\nairframe = \"{}\"\npowertrain = \"{}\"\ndt_s = {bad}\n",
+                assets.join("velis_electro/airframe.toml").display(),
+                assets.join("velis_electro/powertrain.toml").display()
+            ),
+        )
+        .unwrap();
+        let scene = format!(
+            "schema_version = 1\nname = \"dt check\"\n[origin]\nlat_deg = 34.5\nlon_deg = -118.5\n\
+             [aircraft]\nasset = \"{}\"\n[[airports]]\nident = \"TST\"\nlat_deg = 34.5\nlon_deg = -118.5\n\
+             elevation_ft = 0.0\n[route]\nstart = {{ at = \"TST\", alt_ft = 1000.0, heading_deg = 90.0 }}\n\
+             [[route.segments]]\ntype = \"cruise\"\nairspeed_kias = 90.0\nduration_s = 10.0\n",
+            asset.display()
+        );
+        let scene_path = dir.path().join("dt.toml");
+        let loaded = crate::scenario::load_scene_str(&scene, &scene_path).unwrap();
+        let e = match crate::vehicle::build(&loaded) {
+            Ok(_) => panic!("dt_s = {bad} was accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            e.contains("velis_bad_dt.toml") && e.contains("`dt_s`") && e.contains("outside"),
+            "{bad}: {e}"
+        );
+    }
+}
