@@ -10,6 +10,12 @@ use voltwake_sim::frames::LocalFrame;
 use voltwake_sim::terrain::Resolution;
 use voltwake_sim::units::m_to_ft;
 
+/// A terrain resolution as the editor shows it: the default egui fonts have no double prime
+/// (U+2033), so arc-seconds are written with the ASCII `"` (1", 30").
+fn ui_label(r: &Resolution) -> String {
+    r.label().replace('\u{2033}', "\"")
+}
+
 /// Default minimum clearance, ft: 14 CFR 91.119(c), 500 ft above the surface outside congested
 /// areas (1000 ft over congested areas, 91.119(b), can be set in the panel).
 pub const DEFAULT_MIN_CLEARANCE_FT: f64 = 500.0;
@@ -297,12 +303,12 @@ impl ProfileView {
                     let parts: Vec<String> = p
                         .checked_by_resolution
                         .iter()
-                        .map(|(r, f)| format!("{} {:.0} %", r.label(), 100.0 * f))
+                        .map(|(r, f)| format!("{} {:.0} %", ui_label(r), 100.0 * f))
                         .collect();
                     txt += &format!(" ({})", parts.join(", "));
                 }
                 if p.checked_by_resolution.iter().any(|(r, _)| r.is_coarse()) {
-                    txt += "; a 30″ grid reads ridges low";
+                    txt += "; a 30\" grid reads ridges low";
                 }
                 if pct < 99.95 {
                     ui.label(
@@ -324,8 +330,8 @@ impl ProfileView {
                     w.to_m / 1000.0,
                     match w.resolution {
                         Some(r) if r.is_coarse() =>
-                            format!(" ({} terrain: reads ridges low, may be less)", r.label()),
-                        Some(r) => format!(" ({} terrain)", r.label()),
+                            format!(" ({} terrain: reads ridges low, may be less)", ui_label(&r)),
+                        Some(r) => format!(" ({} terrain)", ui_label(&r)),
                         None => String::new(),
                     }
                 );

@@ -133,6 +133,8 @@ fn user_errors_print_no_backtrace() {
         let t = text(&out);
         assert_eq!(out.status.code(), Some(1), "{t}");
         assert!(t.contains("no_such_scene.toml"), "{t}");
+        // Each cause once (the message already quotes the I/O error).
+        assert_eq!(t.matches("No such file or directory").count(), 1, "{t}");
         assert!(
             !t.contains("stack backtrace") && !t.contains("Stack backtrace") && !t.contains("0: "),
             "RUST_BACKTRACE={bt}: {t}"
