@@ -202,6 +202,12 @@ pub fn encode_npy(a: &NpyArray) -> Vec<u8> {
     out
 }
 
+/// Largest uncompressed `.npy` member of an `.npz` read, bytes (1 GiB: the shipped airwake
+/// tables are tens of MB; a larger member is refused with an error naming it).
+pub const MAX_MEMBER_BYTES: u64 = 1 << 30;
+/// Widest NumPy string dtype read (`<U4096`), characters.
+pub const MAX_STRING_CHARS: usize = 4096;
+
 /// Parse `.npy` bytes.
 pub fn decode_npy(member: &str, b: &[u8]) -> Result<NpyArray, NpyError> {
     if b.len() < 10 || &b[..6] != b"\x93NUMPY" {
@@ -241,21 +247,35 @@ pub fn decode_npy(member: &str, b: &[u8]) -> Result<NpyArray, NpyError> {
         .map(|s| s.parse::<usize>())
         .collect::<Result<_, _>>()
         .map_err(|_| bad(member, format!("bad shape {shape_s}")))?;
-    let n: usize = shape.iter().product();
+    // Checked: a shape whose element count overflows (e.g. (2, 2, 2^62)) must not wrap to a
+    // small count that later indexing trusts.
+    let n: usize = shape
+        .iter()
+        .try_fold(1usize, |a, &d| a.checked_mul(d))
+        .ok_or_else(|| {
+            bad(
+                member,
+                format!("shape {shape:?} has more elements than can be addressed"),
+            )
+        })?;
     let body = &b[hend..];
+    // Every array is decoded from bytes the file holds: the declared size is checked against
+    // them (with checked arithmetic) before anything is allocated.
     let need = |sz: usize| -> Result<(), NpyError> {
-        if body.len() < n * sz {
-            Err(bad(
+        match n.checked_mul(sz) {
+            Some(bytes) if bytes <= body.len() => Ok(()),
+            bytes => Err(bad(
                 member,
                 format!(
                     "data holds {} bytes but shape {:?} of {descr} needs {}",
                     body.len(),
                     shape,
-                    n * sz
+                    bytes.map_or_else(
+                        || "more than can be addressed".to_owned(),
+                        |b| b.to_string()
+                    )
                 ),
-            ))
-        } else {
-            Ok(())
+            )),
         }
     };
     let data = match descr.as_str() {
@@ -312,9 +332,15 @@ pub fn decode_npy(member: &str, b: &[u8]) -> Result<NpyArray, NpyError> {
             let w: usize = d[2..]
                 .parse()
                 .map_err(|_| bad(member, format!("bad dtype {d}")))?;
+            if !(1..=MAX_STRING_CHARS).contains(&w) {
+                return Err(bad(
+                    member,
+                    format!("dtype {d}: string width must be 1…{MAX_STRING_CHARS} characters"),
+                ));
+            }
             need(4 * w)?;
             let mut v = Vec::with_capacity(n);
-            for c in body.chunks_exact(4 * w.max(1)).take(n) {
+            for c in body.chunks_exact(4 * w).take(n) {
                 let s: String = c
                     .chunks_exact(4)
                     .map(|q| u32::from_le_bytes([q[0], q[1], q[2], q[3]]))
@@ -382,8 +408,25 @@ pub fn read_npz<R: Read + Seek>(r: R) -> Result<BTreeMap<String, NpyArray>, NpyE
         let Some(stem) = name.strip_suffix(".npy") else {
             continue;
         };
-        let mut buf = Vec::with_capacity(f.size() as usize);
-        f.read_to_end(&mut buf)?;
+        // Bounded: the size a zip header claims is not trusted for the allocation, and the
+        // inflated bytes are capped (a zip bomb stops at the limit, not at the machine's memory).
+        if f.size() > MAX_MEMBER_BYTES {
+            return Err(bad(
+                stem,
+                format!(
+                    "declares {} bytes uncompressed; the limit is {MAX_MEMBER_BYTES} bytes",
+                    f.size()
+                ),
+            ));
+        }
+        let mut buf = Vec::with_capacity((f.size() as usize).min(1 << 20));
+        (&mut f).take(MAX_MEMBER_BYTES + 1).read_to_end(&mut buf)?;
+        if buf.len() as u64 > MAX_MEMBER_BYTES {
+            return Err(bad(
+                stem,
+                format!("inflates past the limit of {MAX_MEMBER_BYTES} bytes"),
+            ));
+        }
         let a = decode_npy(stem, &buf)?;
         out.insert(stem.to_owned(), a);
     }
@@ -431,6 +474,45 @@ mod tests {
         let h = "{'descr': '<f8', 'fortran_order': False, 'shape': (3, 2), }";
         assert_eq!(dict_value(h, "shape"), Some("(3, 2)"));
         assert_eq!(dict_value(h, "descr"), Some("'<f8'"));
+    }
+
+    /// Raw `.npy` bytes with a hand-written header (hostile shapes and dtypes).
+    fn raw_npy(descr: &str, shape: &str, body: &[u8]) -> Vec<u8> {
+        let header =
+            format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}\n");
+        let mut b = b"\x93NUMPY\x01\x00".to_vec();
+        b.extend_from_slice(&(header.len() as u16).to_le_bytes());
+        b.extend_from_slice(header.as_bytes());
+        b.extend_from_slice(body);
+        b
+    }
+
+    /// Issue 14's hostile headers: each is an error naming the member, never a panic or an
+    /// allocation of what the header claims.
+    #[test]
+    fn hostile_shapes_and_dtypes_are_errors() {
+        let cases = [
+            // element count 2·2·2^62 wraps to 0 in release builds
+            ("<f4", "(2, 2, 4611686018427387904)", "can be addressed"),
+            // string width × 4 overflows / chunk size 0
+            ("<U4611686018427387904", "(1,)", "string width"),
+            ("<U0", "(1152921504606846976,)", "string width"),
+            // a plausible width whose byte count overflows with the element count
+            (
+                "<U8",
+                "(1152921504606846976,)",
+                "needs more than can be addressed",
+            ),
+            ("<f8", "(1000000000000,)", "needs 8000000000000"),
+        ];
+        for (descr, shape, want) in cases {
+            let b = raw_npy(descr, shape, &[0u8; 64]);
+            let e = decode_npy("member", &b).unwrap_err().to_string();
+            assert!(
+                e.contains("member") && e.contains(want),
+                "{descr} {shape}: {e}"
+            );
+        }
     }
 
     #[test]

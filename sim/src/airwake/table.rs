@@ -76,6 +76,10 @@ pub struct AirwakeTable {
     pub provenance: String,
 }
 
+/// Most grid nodes an airwake table may have (2^27 ≈ 134 M: 1.6 GB per f32 frame of three
+/// components); a larger `dims` is refused at load.
+pub const MAX_TABLE_NODES: usize = 1 << 27;
+
 impl AirwakeTable {
     /// Number of grid nodes.
     pub fn node_count(&self) -> usize {
@@ -181,6 +185,16 @@ impl AirwakeTable {
         if dims_v.iter().any(|&d| d < 2) {
             return Err(fmt(format!(
                 "`dims` {dims_v:?}: each axis needs at least 2 nodes"
+            )));
+        }
+        // Checked against a stated limit before any field is read or indexed.
+        let nodes = dims_v
+            .iter()
+            .try_fold(1i64, |a, &d| a.checked_mul(d))
+            .filter(|&n| n <= MAX_TABLE_NODES as i64);
+        if nodes.is_none() {
+            return Err(fmt(format!(
+                "`dims` {dims_v:?}: more than {MAX_TABLE_NODES} nodes"
             )));
         }
         let dims = [dims_v[0] as usize, dims_v[1] as usize, dims_v[2] as usize];
