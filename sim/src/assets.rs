@@ -84,20 +84,39 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(
 }
 
 /// Write a file atomically: write a temporary file beside it, flush and fsync, then rename over
-/// the target. A crash or an error never leaves a half-written file under `path`.
+/// the target. A crash or an error never leaves a half-written file under `path`, and an error
+/// (a full disk) leaves no temporary file either. A target that exists and is not a regular file
+/// (a directory, a device such as `/dev/full`, a FIFO, a symbolic link) is refused, never replaced.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Ok(m) = std::fs::symlink_metadata(path) {
+        let t = m.file_type();
+        if !t.is_file() {
+            let what = if t.is_dir() {
+                "a directory"
+            } else if t.is_symlink() {
+                "a symbolic link"
+            } else {
+                "a device, FIFO or socket"
+            };
+            return Err(std::io::Error::other(format!(
+                "{}: exists and is {what}, not a regular file: refusing to replace it",
+                path.display()
+            )));
+        }
+    }
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile_in(dir, path)?;
-    tmp.1.write_all(bytes)?;
-    tmp.1.sync_all()?;
-    drop(tmp.1);
-    std::fs::rename(&tmp.0, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp.0);
-    })
+    let (tmp_path, mut f) = tempfile_in(dir, path)?;
+    let written = f.write_all(bytes).and_then(|()| f.sync_all());
+    drop(f);
+    written
+        .and_then(|()| std::fs::rename(&tmp_path, path))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp_path);
+        })
 }
 
 fn tempfile_in(dir: &Path, target: &Path) -> std::io::Result<(PathBuf, std::fs::File)> {
@@ -132,6 +151,37 @@ pub fn resolve_relative(base_file: &Path, rel: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+    /// Issue 14: an output path that exists and is not a regular file is refused and left as it
+    /// was (here a directory and a symbolic link; devices and FIFOs take the same branch).
+    #[test]
+    fn atomic_write_refuses_targets_that_are_not_regular_files() {
+        let d = tempfile::tempdir().unwrap();
+        let dir_target = d.path().join("out.json");
+        std::fs::create_dir(&dir_target).unwrap();
+        let e = write_atomic(&dir_target, b"x").unwrap_err().to_string();
+        assert!(e.contains("out.json") && e.contains("a directory"), "{e}");
+        assert!(dir_target.is_dir());
+        let real = d.path().join("real.txt");
+        std::fs::write(&real, b"keep").unwrap();
+        let link = d.path().join("link.txt");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        let e = write_atomic(&link, b"new").unwrap_err().to_string();
+        assert!(e.contains("a symbolic link"), "{e}");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&real).unwrap(), b"keep");
+        // Nothing was left beside them.
+        let names: Vec<String> = std::fs::read_dir(d.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.contains(".tmp")), "{names:?}");
+    }
+
     #[test]
     fn atomic_write_replaces_whole_file() {
         let d = tempfile::tempdir().unwrap();
