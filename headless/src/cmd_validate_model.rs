@@ -167,11 +167,7 @@ fn run_lift_cruise(args: &ValidateModelArgs, reference_path: PathBuf) -> anyhow:
     print_rows(&report, args.quiet);
     let (stem, out) = report_path(args);
     if let Some(md) = out {
-        let dir = md
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(std::path::Path::new("."));
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let dir = &report_dir(&md)?;
         let refs: Vec<(String, usize, f64)> = reference
             .rows
             .iter()
@@ -190,13 +186,34 @@ fn run_lift_cruise(args: &ValidateModelArgs, reference_path: PathBuf) -> anyhow:
             "Shaft power per mission element: model against the reference study's Table 1"
                 .to_owned(),
         )];
-        let sources: Vec<(String, String)> = reference.sources.clone().into_iter().collect();
-        let text = to_markdown(&report, &plots, &sources);
-        voltwake_sim::assets::write_atomic(&md, text.as_bytes())
-            .with_context(|| format!("writing {}", md.display()))?;
-        println!("wrote {} and {} plots", md.display(), plots.len());
+        write_markdown(&md, &report, &plots, &reference.sources)?;
     }
     Ok(report)
+}
+
+/// The folder the report and its plots go to (created).
+fn report_dir(md: &std::path::Path) -> anyhow::Result<std::path::PathBuf> {
+    let dir = md
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    Ok(dir.to_path_buf())
+}
+
+/// The Markdown report, written atomically, with its plots (file name, caption) and sources.
+fn write_markdown(
+    md: &std::path::Path,
+    report: &Report,
+    plots: &[(String, String)],
+    sources: &std::collections::BTreeMap<String, String>,
+) -> anyhow::Result<()> {
+    let sources: Vec<(String, String)> = sources.clone().into_iter().collect();
+    let text = to_markdown(report, plots, &sources);
+    voltwake_sim::assets::write_atomic(md, text.as_bytes())
+        .with_context(|| format!("writing {}", md.display()))?;
+    println!("wrote {} and {} plots", md.display(), plots.len());
+    Ok(())
 }
 
 /// Run the validation; returns the report (the caller exits non-zero on failures).
@@ -224,20 +241,12 @@ pub fn run(args: &ValidateModelArgs) -> anyhow::Result<Report> {
     print_rows(&report, args.quiet);
     let (stem, out) = report_path(args);
     if let Some(md) = out {
-        let dir = md
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(std::path::Path::new("."));
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let dir = &report_dir(&md)?;
         let mut plots = write_plots(&report, dir, &stem).map_err(anyhow::Error::msg)?;
         if let Some(scene) = &args.sweep {
             plots.extend(sweep_plots(scene, dir, &stem)?);
         }
-        let sources: Vec<(String, String)> = reference.sources.clone().into_iter().collect();
-        let text = to_markdown(&report, &plots, &sources);
-        voltwake_sim::assets::write_atomic(&md, text.as_bytes())
-            .with_context(|| format!("writing {}", md.display()))?;
-        println!("wrote {} and {} plots", md.display(), plots.len());
+        write_markdown(&md, &report, &plots, &reference.sources)?;
     }
     Ok(report)
 }

@@ -27,14 +27,16 @@ fn text(o: &Output) -> String {
     )
 }
 
-#[test]
-fn velis_model_is_inside_every_published_tolerance() {
+/// `validate-model ASSET --report DIR/NAME.md`: the folder (the plots lie beside the report),
+/// the command's output, and the report's text. Asserts that the command succeeded with no row
+/// failing.
+fn validate_with_report(asset: &str, name: &str) -> (tempfile::TempDir, String, String) {
     let dir = tempfile::tempdir().unwrap();
-    let report = dir.path().join("velis.md");
+    let report = dir.path().join(name);
     let o = voltwake(
         &[
             "validate-model",
-            "assets/aircraft/velis_electro.toml",
+            asset,
             "--report",
             report.to_str().unwrap(),
         ],
@@ -44,6 +46,43 @@ fn velis_model_is_inside_every_published_tolerance() {
     assert!(o.status.success(), "validation failed:\n{out}");
     assert!(out.contains(" 0 fail"), "{out}");
     let md = std::fs::read_to_string(&report).unwrap();
+    (dir, out, md)
+}
+
+/// `validate-model ASSET` against a copy of the shipped reference file with `needle` replaced
+/// (it must be there): whether the command succeeded, and its output.
+fn validate_with_edited_reference(
+    asset: &str,
+    reference: &str,
+    needle: &str,
+    replacement: &str,
+) -> (bool, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let body = std::fs::read_to_string(repo().join(reference)).unwrap();
+    assert!(
+        body.contains(needle),
+        "the reference file changed: update this test"
+    );
+    let edited = dir.path().join("reference.toml");
+    std::fs::write(&edited, body.replacen(needle, replacement, 1)).unwrap();
+    let o = voltwake(
+        &[
+            "validate-model",
+            asset,
+            "--reference",
+            edited.to_str().unwrap(),
+            "--report",
+            "-",
+            "--quiet",
+        ],
+        &repo(),
+    );
+    (o.status.success(), text(&o))
+}
+
+#[test]
+fn velis_model_is_inside_every_published_tolerance() {
+    let (dir, _, md) = validate_with_report("assets/aircraft/velis_electro.toml", "velis.md");
     // Every group of the reference file is in the report, with the plots beside it.
     for group in [
         "## climb",
@@ -70,31 +109,13 @@ fn velis_model_is_inside_every_published_tolerance() {
 fn a_row_outside_its_tolerance_fails_the_command() {
     // The same reference with the climb table's sea-level ISA rate doubled: the model cannot
     // meet it, the command must say so and exit non-zero.
-    let dir = tempfile::tempdir().unwrap();
-    let src = repo().join("assets/aircraft/velis_electro/reference_performance.toml");
-    let body = std::fs::read_to_string(&src).unwrap();
-    let needle = "rate_fpm = [683.0, 658.0, 647.0,";
-    assert!(
-        body.contains(needle),
-        "the reference file changed: update this test"
+    let (ok, out) = validate_with_edited_reference(
+        "assets/aircraft/velis_electro.toml",
+        "assets/aircraft/velis_electro/reference_performance.toml",
+        "rate_fpm = [683.0, 658.0, 647.0,",
+        "rate_fpm = [683.0, 658.0, 1294.0,",
     );
-    let bad = body.replace(needle, "rate_fpm = [683.0, 658.0, 1294.0,");
-    let reference = dir.path().join("reference.toml");
-    std::fs::write(&reference, bad).unwrap();
-    let o = voltwake(
-        &[
-            "validate-model",
-            "assets/aircraft/velis_electro.toml",
-            "--reference",
-            reference.to_str().unwrap(),
-            "--report",
-            "-",
-            "--quiet",
-        ],
-        &repo(),
-    );
-    let out = text(&o);
-    assert!(!o.status.success(), "{out}");
+    assert!(!ok, "{out}");
     assert!(
         out.contains("1294 fpm"),
         "the failing row is not shown:\n{out}"
@@ -104,25 +125,13 @@ fn a_row_outside_its_tolerance_fails_the_command() {
 
 #[test]
 fn a_bad_reference_file_names_the_file_and_field() {
-    let dir = tempfile::tempdir().unwrap();
-    let src = repo().join("assets/aircraft/velis_electro/reference_performance.toml");
-    let body = std::fs::read_to_string(&src).unwrap();
-    let bad = body.replacen("source = \"poh_a\"", "source = \"no_such_source\"", 1);
-    let reference = dir.path().join("reference.toml");
-    std::fs::write(&reference, bad).unwrap();
-    let o = voltwake(
-        &[
-            "validate-model",
-            "assets/aircraft/velis_electro.toml",
-            "--reference",
-            reference.to_str().unwrap(),
-            "--report",
-            "-",
-        ],
-        &repo(),
+    let (ok, out) = validate_with_edited_reference(
+        "assets/aircraft/velis_electro.toml",
+        "assets/aircraft/velis_electro/reference_performance.toml",
+        "source = \"poh_a\"",
+        "source = \"no_such_source\"",
     );
-    let out = text(&o);
-    assert!(!o.status.success());
+    assert!(!ok, "{out}");
     assert!(
         out.contains("reference.toml") && out.contains("climb.source"),
         "{out}"
@@ -136,21 +145,7 @@ fn a_bad_reference_file_names_the_file_and_field() {
 /// elements are reported as predictions, the drag build-up is listed, and the PNG is written.
 #[test]
 fn lift_cruise_model_is_inside_its_calibration_rows() {
-    let dir = tempfile::tempdir().unwrap();
-    let report = dir.path().join("lift_cruise.md");
-    let o = voltwake(
-        &[
-            "validate-model",
-            "assets/aircraft/lift_cruise.toml",
-            "--report",
-            report.to_str().unwrap(),
-        ],
-        &repo(),
-    );
-    let out = text(&o);
-    assert!(o.status.success(), "validation failed:\n{out}");
-    assert!(out.contains(" 0 fail"), "{out}");
-    let md = std::fs::read_to_string(&report).unwrap();
+    let (dir, _, md) = validate_with_report("assets/aircraft/lift_cruise.toml", "lift_cruise.md");
     for group in [
         "## calibration (reference Table 1)",
         "## predictions (no reference value)",
@@ -179,30 +174,13 @@ fn lift_cruise_model_is_inside_its_calibration_rows() {
 #[test]
 fn a_lift_cruise_row_outside_its_tolerance_fails_the_command() {
     // The hover row of the leading-edge rotors doubled: the model cannot meet it.
-    let dir = tempfile::tempdir().unwrap();
-    let src = repo().join("assets/aircraft/lift_cruise/reference_performance.toml");
-    let body = std::fs::read_to_string(&src).unwrap();
-    let needle = "value = 53.5";
-    assert!(
-        body.contains(needle),
-        "the reference file changed: update this test"
+    let (ok, out) = validate_with_edited_reference(
+        "assets/aircraft/lift_cruise.toml",
+        "assets/aircraft/lift_cruise/reference_performance.toml",
+        "value = 53.5",
+        "value = 107.0",
     );
-    let reference = dir.path().join("reference.toml");
-    std::fs::write(&reference, body.replace(needle, "value = 107.0")).unwrap();
-    let o = voltwake(
-        &[
-            "validate-model",
-            "assets/aircraft/lift_cruise.toml",
-            "--reference",
-            reference.to_str().unwrap(),
-            "--report",
-            "-",
-            "--quiet",
-        ],
-        &repo(),
-    );
-    let out = text(&o);
-    assert!(!o.status.success(), "{out}");
+    assert!(!ok, "{out}");
     assert!(
         out.contains("107.0 kW"),
         "the failing row is not shown:\n{out}"

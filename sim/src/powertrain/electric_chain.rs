@@ -529,12 +529,12 @@ impl ElectricChain {
             let op = self.op_point(thr, tas_mps, rho_kg_m3);
             (op.current_a * op.voltage_v, op.supply)
         };
-        let (p_full, _) = p(1.0);
         if battery_power_w.is_nan() || battery_power_w <= 0.0 {
             return 0.0;
         }
-        if p_full <= battery_power_w {
-            return self.op_point(1.0, tas_mps, rho_kg_m3).throttle;
+        let full = self.op_point(1.0, tas_mps, rho_kg_m3);
+        if full.current_a * full.voltage_v <= battery_power_w {
+            return full.throttle;
         }
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..50 {

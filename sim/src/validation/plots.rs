@@ -46,6 +46,22 @@ fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) 
     ((x0 - px, x1 + px), (y0 - py, y1 + py))
 }
 
+/// The legend box every plot here uses: white, framed, at `position`.
+fn legend<'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    font_px: u32,
+    position: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", font_px))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 fn render(
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> DrawResult,
 ) -> Result<Vec<u8>, String> {
@@ -120,14 +136,7 @@ pub fn climb_png(r: &Report) -> Result<Vec<u8>, String> {
                 }))
                 .map_err(e)?;
         }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart, 14, SeriesLabelPosition::UpperRight)?;
         Ok(())
     })
 }
@@ -181,14 +190,7 @@ pub fn level_png(r: &Report) -> Result<Vec<u8>, String> {
             .map_err(e)?
             .label("handbook (KCAS at the stated power)")
             .legend(move |(x, y)| Cross::new((x + 10, y), 6, red.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart, 14, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     })
 }
@@ -262,14 +264,7 @@ pub fn phases_png(r: &Report) -> Result<Vec<u8>, String> {
                 }))
                 .map_err(e)?;
         }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 12))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart, 12, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     })
 }
@@ -398,14 +393,7 @@ pub fn elements_png(
             .map_err(e)?
             .label("reference (Table 1)")
             .legend(move |(x, y)| Cross::new((x + 8, y), 6, red.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(e)?;
+        legend(&mut chart, 14, SeriesLabelPosition::UpperRight)?;
         Ok(())
     })
 }
