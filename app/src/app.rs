@@ -415,6 +415,16 @@ impl StudioApp {
                             p.display()
                         ));
                     }
+                    for n in &a.nested {
+                        let p = voltwake_sim::assets::resolve_relative(&anchor, n);
+                        if !p.is_file() {
+                            val.missing_files.push(format!(
+                                "nested airwake table of {} not found: {}",
+                                b.name,
+                                p.display()
+                            ));
+                        }
+                    }
                 }
             }
             self.validation = val;

@@ -107,6 +107,8 @@ pub fn building_ui(
             n.airwake = Some(AirwakeAttachment {
                 table: path_text.trim().into(),
                 scale_with_wind: b.airwake.as_ref().is_none_or(|a| a.scale_with_wind),
+                // finer tables belong to the table they were baked with
+                nested: Vec::new(),
             });
             out.push(set(n, "airwake"));
         }
@@ -126,8 +128,8 @@ pub fn building_ui(
         {
             let mut n = b.clone();
             n.airwake = Some(AirwakeAttachment {
-                table: a.table.clone(),
                 scale_with_wind: scale,
+                ..a.clone()
             });
             out.push(set(n, "airwake scaling"));
         }

@@ -315,6 +315,7 @@ fn missing_files_are_listed_and_the_rest_opens() {
     s.buildings[0].airwake = Some(voltwake_sim::scenario::AirwakeAttachment {
         table: "nowhere/wake.vwk".into(),
         scale_with_wind: true,
+        nested: vec![],
     });
     let p = dir.path().join("s.toml");
     std::fs::write(&p, toml::to_string_pretty(&s).unwrap()).unwrap();

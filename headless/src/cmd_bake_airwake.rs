@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use voltwake_sim::airwake::Storage;
 use voltwake_sim::lbm::bake::{BakeConfig, plan_bake, run_bake};
+use voltwake_sim::lbm::nest::{NestConfig, NestTableSpec};
 use voltwake_sim::lbm::{BakeProgress, LbmError};
 
 #[derive(clap::Args, Debug)]
@@ -82,6 +84,72 @@ pub struct BakeAirwakeArgs {
     /// Output table (.npz).
     #[arg(long)]
     pub out: PathBuf,
+    /// Store the velocity fields as float16 (half the size; error ≤ 2⁻¹¹ of each component).
+    #[arg(long)]
+    pub f16: bool,
+    /// A nested fine table `NAME:XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX` (building frame, m), written
+    /// beside --out as `<out stem>.NAME.npz`; repeat for several. Needs --fine-lattice-spacing-m.
+    #[arg(long = "fine-table", value_parser = parse_fine_table)]
+    pub fine_tables: Vec<NestTableSpec>,
+    /// Spacing of the nested fine lattice, m: the coarse lattice spacing over an integer ≥ 2.
+    #[arg(long)]
+    pub fine_lattice_spacing_m: Option<f64>,
+    /// Spacing of the fine tables, m (default: the fine lattice spacing).
+    #[arg(long)]
+    pub fine_spacing_m: Option<f64>,
+    /// Time-resolved frames in each fine table.
+    #[arg(long, default_value_t = 0)]
+    pub fine_frames: usize,
+    /// Interval between the fine tables' frames, s (default 0.3).
+    #[arg(long)]
+    pub fine_frame_interval_s: Option<f64>,
+    /// Flow-throughs of the fine box run before sampling.
+    #[arg(long, default_value_t = 1.0)]
+    pub fine_flow_throughs: f64,
+    /// Fine lattice beyond the fine tables on every side, m (default: 4 fine cells, ≥ 2 m).
+    #[arg(long)]
+    pub fine_margin_m: Option<f64>,
+    /// A region `XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX` (building frame, m) the fine lattice covers
+    /// besides its tables: put its faces where the coarse flow is right, outside the building's
+    /// separated regions.
+    #[arg(long, value_parser = parse_box)]
+    pub fine_box: Option<([f64; 3], [f64; 3])>,
+}
+
+fn parse_box(s: &str) -> Result<([f64; 3], [f64; 3]), String> {
+    let t = parse_fine_table(&format!("box:{s}"))?;
+    Ok((t.lo_b_m, t.hi_b_m))
+}
+
+fn parse_fine_table(s: &str) -> Result<NestTableSpec, String> {
+    let (name, rest) = s
+        .split_once(':')
+        .ok_or_else(|| format!("`{s}`: expected NAME:XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX"))?;
+    let v: Vec<f64> = rest
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{s}`: {e}"))?;
+    if v.len() != 6 {
+        return Err(format!(
+            "`{s}`: expected six numbers XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX, got {}",
+            v.len()
+        ));
+    }
+    Ok(NestTableSpec {
+        name: name.trim().to_owned(),
+        lo_b_m: [v[0], v[2], v[4]],
+        hi_b_m: [v[1], v[3], v[5]],
+    })
+}
+
+/// Where a fine table is written: `<dir>/<out stem>.<name>.npz`.
+pub fn fine_table_path(out: &std::path::Path, name: &str) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "airwake".into());
+    out.with_file_name(format!("{stem}.{name}.npz"))
 }
 
 pub fn run(args: &BakeAirwakeArgs) -> anyhow::Result<()> {
@@ -104,6 +172,23 @@ pub fn run(args: &BakeAirwakeArgs) -> anyhow::Result<()> {
     cfg.frame_interval_s = args.frame_interval_s;
     cfg.max_memory_bytes = args.max_memory_gb.map(|g| (g * 1e9) as u64);
     cfg.provenance = std::env::args().collect::<Vec<_>>().join(" ");
+    match (args.fine_lattice_spacing_m, args.fine_tables.is_empty()) {
+        (Some(dx), false) => {
+            let mut n = NestConfig::new(dx, args.fine_tables.clone());
+            n.spacing_m = args.fine_spacing_m;
+            n.frames = args.fine_frames;
+            n.frame_interval_s = args.fine_frame_interval_s;
+            n.transient_flow_throughs = args.fine_flow_throughs;
+            n.margin_m = args.fine_margin_m;
+            n.box_b_m = args.fine_box;
+            cfg.nest = Some(n);
+        }
+        (None, false) => anyhow::bail!("--fine-table needs --fine-lattice-spacing-m"),
+        (Some(_), true) => {
+            anyhow::bail!("--fine-lattice-spacing-m needs at least one --fine-table")
+        }
+        (None, true) => {}
+    }
     let plan = plan_bake(&loaded.scene, &cfg)?;
     let u = &plan.units;
     eprintln!(
@@ -127,6 +212,37 @@ pub fn run(args: &BakeAirwakeArgs) -> anyhow::Result<()> {
         plan.table_dims[2],
         cfg.spacing_m,
     );
+    if let Some(n) = &plan.nest {
+        eprintln!(
+            "bake-airwake: nested lattice {} × {} × {} = {:.2} M cells at {} m (Δt {:.5} s, τ0 \
+             {:.6}, {} steps per coarse step) from coarse step {}; memory ≈ {:.2} GB; {:.2e} cell \
+             updates in all; fine tables: {}",
+            n.dims[0],
+            n.dims[1],
+            n.dims[2],
+            n.cells() as f64 / 1e6,
+            n.units.dx_m,
+            n.units.dt_s,
+            n.units.tau0,
+            n.ratio,
+            plan.fine_start_step().unwrap_or(0),
+            n.memory_bytes as f64 / 1e9,
+            plan.cell_updates() as f64,
+            n.tables
+                .iter()
+                .map(|t| format!(
+                    "{} {} × {} × {} at {} m → {}",
+                    t.name,
+                    t.dims[0],
+                    t.dims[1],
+                    t.dims[2],
+                    t.spacing_m,
+                    fine_table_path(&args.out, &t.name).display()
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
     if args.dry_run {
         return Ok(());
     }
@@ -176,15 +292,32 @@ pub fn run(args: &BakeAirwakeArgs) -> anyhow::Result<()> {
         r => r?,
     };
     let wall = t0.elapsed().as_secs_f64();
+    let storage = if args.f16 { Storage::F16 } else { Storage::F32 };
     report
         .table
-        .save(&args.out)
+        .save_as(&args.out, storage)
         .with_context(|| format!("writing {}", args.out.display()))?;
+    for (name, t) in &report.fine {
+        let p = fine_table_path(&args.out, name);
+        t.save_as(&p, storage)
+            .with_context(|| format!("writing {}", p.display()))?;
+        eprintln!(
+            "bake-airwake: wrote {} ({} × {} × {} nodes{})",
+            p.display(),
+            t.dims[0],
+            t.dims[1],
+            t.dims[2],
+            t.frames
+                .as_ref()
+                .map(|f| format!(", {} frames every {:.3} s", f.count, f.interval_s))
+                .unwrap_or_default()
+        );
+    }
     if let Some(v) = &args.vti {
         voltwake_sim::lbm::vti::write_table_vti(v, &report.table)
             .with_context(|| format!("writing {}", v.display()))?;
     }
-    let mlups = plan.cells() as f64 * plan.total_steps() as f64 / wall / 1e6;
+    let mlups = plan.cell_updates() as f64 / wall / 1e6;
     eprintln!(
         "bake-airwake: wrote {} ({} samples{}) in {:.1} s ({:.1} MLUPS, {} threads)",
         args.out.display(),

@@ -210,8 +210,9 @@ fn markdown(
         } else if ym < yd.abs() {
             "the margin left was smaller than the demand itself: marginal, as the study found"
         } else {
-            "the yaw axis is weak but this wake does not use it up; a wake that loads yaw harder (the \
-             roof-resolving tables of issue 12 §3) is the open candidate for the difference"
+            "the yaw axis is weak but this roof-resolving wake does not use it up; what the model \
+             still leaves out (turbulence in the approaching wind, the wakes of neighbouring \
+             buildings, the study's own FCS gains) are the candidates for the difference"
         };
         let _ = writeln!(
             o,
@@ -234,7 +235,9 @@ fn markdown(
          The collective actuators' rate limits (`collective_rate_max_deg_s` in the asset) are assumed, not published; \
          the table above shows how long any actuator ran at its rate limit. The margins are those of the lift rotors \
          alone: the pusher and the control surfaces (ineffective below ≈ 40 kt, SPEC §3) are not counted. The wake is \
-         the shipped coarse table (2.5 m cells); issue 12 §3's roof-resolving nested tables are not part of this study."
+         the scene's airwake tables (for the shipped scenes the 2.5 m base table with its nested 0.5 m tables over the \
+         roof and the approach, `assets/airwake/README.md`): the building's own turbulence in a steady, uniform \
+         approaching wind, one-way nested, each table's frames looping every few seconds."
     );
     o
 }

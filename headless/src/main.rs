@@ -41,7 +41,7 @@ enum Command {
     /// Write synthetic flight-log CSV from a scene flown with the physics models.
     SynthLogs(cmd_synth_logs::SynthLogsArgs),
     /// Bake an airwake table for a building of a scene with the lattice-Boltzmann solver.
-    BakeAirwake(cmd_bake_airwake::BakeAirwakeArgs),
+    BakeAirwake(Box<cmd_bake_airwake::BakeAirwakeArgs>),
     /// Lattice-Boltzmann throughput (MLUPS) against the measured memory-bandwidth roofline.
     LbmBench(cmd_lbm_bench::LbmBenchArgs),
     /// Lift+cruise mission calculator: trimmed power per mission element, design-mission sizing.

@@ -13,6 +13,12 @@
 //! another direction would put the wake on the wrong side. Within the tolerance the velocity
 //! vectors are turned by the residual angle (the wake geometry stays fixed to the building), so
 //! the far field matches the scene wind.
+//!
+//! Nesting ([`AttachedAirwake::with_nested`]): finer tables of the same building and wind (from
+//! the same nested bake) over parts of the base table's region. A point takes the finest table
+//! that holds it, blended linearly (smoothstep weight) into the base table over a band of one
+//! base-table spacing inside the fine table's faces, so a rotor crossing a fine table's edge
+//! sees no jump. Of overlapping fine tables the one with the largest weight is used.
 
 use super::{AirwakeError, AirwakeTable};
 use crate::scenario::{Building, WindConfig};
@@ -27,6 +33,10 @@ pub const BUILDING_SIZE_TOLERANCE: f64 = 0.05;
 #[derive(Debug, Clone)]
 pub struct AttachedAirwake {
     table: Arc<AirwakeTable>,
+    /// Finer tables inside the base table's region, finest first.
+    fine: Vec<Arc<AirwakeTable>>,
+    /// Width of the blend band inside a fine table's faces, m.
+    blend_m: f64,
     east_m: f64,
     north_m: f64,
     base_alt_msl_m: f64,
@@ -110,6 +120,8 @@ impl AttachedAirwake {
         let h = building.heading_deg.to_radians();
         let mut out = Self {
             table: table.clone(),
+            fine: Vec::new(),
+            blend_m: 0.0,
             east_m: building.east_m,
             north_m: building.north_m,
             base_alt_msl_m: building.base_alt_msl_m.unwrap_or(0.0),
@@ -166,6 +178,102 @@ impl AttachedAirwake {
         out.vel_sin_s = ar.sin() * s;
         out.residual_deg = residual;
         Ok(out)
+    }
+
+    /// Nest finer tables (each with the source named in errors) in the base table. Each must
+    /// be for the same building (extents within 10⁻⁶) and reference wind, and finer than the
+    /// base (its largest spacing below the base's smallest).
+    pub fn with_nested(
+        mut self,
+        tables: Vec<(String, AirwakeTable)>,
+        base_src: &str,
+    ) -> Result<Self, AirwakeError> {
+        let base = self.table.clone();
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0);
+        for (src, t) in tables {
+            let err = |msg: String| AirwakeError::Nest {
+                path: src.clone(),
+                base: base_src.to_owned(),
+                msg,
+            };
+            let (tb, bb) = (&t.building, &base.building);
+            if !(same(tb.width_m, bb.width_m)
+                && same(tb.length_m, bb.length_m)
+                && same(tb.height_m, bb.height_m))
+            {
+                return Err(err(format!(
+                    "it is for a {} × {} × {} m building, the base table for {} × {} × {} m",
+                    tb.width_m, tb.length_m, tb.height_m, bb.width_m, bb.length_m, bb.height_m
+                )));
+            }
+            let (tw, bw) = (&t.ref_wind, &base.ref_wind);
+            if !(same(tw.speed_mps, bw.speed_mps)
+                && same(tw.from_rel_deg, bw.from_rel_deg)
+                && same(tw.ref_height_m, bw.ref_height_m))
+            {
+                return Err(err(format!(
+                    "its reference wind ({} m/s from {}° at {} m) is not the base table's ({} m/s \
+                     from {}° at {} m)",
+                    tw.speed_mps,
+                    tw.from_rel_deg,
+                    tw.ref_height_m,
+                    bw.speed_mps,
+                    bw.from_rel_deg,
+                    bw.ref_height_m
+                )));
+            }
+            let fine_max = t.spacing_m.iter().copied().fold(0.0, f64::max);
+            let base_min = base.spacing_m.iter().copied().fold(f64::INFINITY, f64::min);
+            if fine_max >= base_min {
+                return Err(err(format!(
+                    "its spacing ({fine_max} m) is not finer than the base table's ({base_min} m)"
+                )));
+            }
+            self.fine.push(Arc::new(t));
+        }
+        self.fine.sort_by(|a, b| {
+            let m = |t: &AirwakeTable| t.spacing_m.iter().copied().fold(0.0, f64::max);
+            m(a).total_cmp(&m(b))
+        });
+        self.blend_m = base.spacing_m.iter().copied().fold(0.0, f64::max);
+        Ok(self)
+    }
+
+    /// The nested finer tables, finest first.
+    pub fn nested_tables(&self) -> impl Iterator<Item = &AirwakeTable> {
+        self.fine.iter().map(|t| t.as_ref())
+    }
+
+    /// `f` of the finest table holding table-frame point `p_t`, blended into the base table
+    /// near the fine table's faces.
+    #[inline]
+    fn blended(
+        &self,
+        p_t: [f64; 3],
+        f: impl Fn(&AirwakeTable) -> Option<[f64; 3]>,
+    ) -> Option<[f64; 3]> {
+        let mut best: Option<(f64, &AirwakeTable)> = None;
+        for t in &self.fine {
+            if let Some(w) = t.interior_weight(p_t, self.blend_m)
+                && best.is_none_or(|(bw, _)| w > bw)
+            {
+                best = Some((w, t));
+                if w >= 1.0 {
+                    break;
+                }
+            }
+        }
+        match best {
+            None => f(&self.table),
+            Some((w, t)) if w >= 1.0 => f(t),
+            Some((w, t)) => match f(&self.table) {
+                Some(c) => {
+                    let v = f(t)?;
+                    Some(std::array::from_fn(|a| c[a] + w * (v[a] - c[a])))
+                }
+                None => f(t),
+            },
+        }
     }
 
     /// Set the building base altitude (e.g. from the terrain under it), m MSL.
@@ -237,14 +345,19 @@ impl AttachedAirwake {
     #[inline]
     pub fn wind_enu_mps(&self, pos_enu_m: [f64; 3], t_s: f64) -> Option<[f64; 3]> {
         let p_t = self.table_from_building(self.building_from_enu(pos_enu_m));
-        let v = self.table.sample_b(p_t, t_s * self.speed_scale)?;
+        let tt = t_s * self.speed_scale;
+        let v = if self.fine.is_empty() {
+            self.table.sample_b(p_t, tt)?
+        } else {
+            self.blended(p_t, |t| t.sample_b(p_t, tt))?
+        };
         Some(self.enu_velocity(v, self.speed_scale))
     }
 
     /// Mean air velocity (no fluctuation), ENU m/s.
     pub fn mean_wind_enu_mps(&self, pos_enu_m: [f64; 3]) -> Option<[f64; 3]> {
         let p_t = self.table_from_building(self.building_from_enu(pos_enu_m));
-        let v = self.table.sample_mean_b(p_t)?;
+        let v = self.blended(p_t, |t| t.sample_mean_b(p_t))?;
         Some(self.enu_velocity(v, self.speed_scale))
     }
 
@@ -252,7 +365,7 @@ impl AttachedAirwake {
     /// taken as uncorrelated when turned into ENU).
     pub fn rms_enu_mps(&self, pos_enu_m: [f64; 3]) -> Option<[f64; 3]> {
         let p_t = self.table_from_building(self.building_from_enu(pos_enu_m));
-        let r = self.table.sample_rms_b(p_t)?;
+        let r = self.blended(p_t, |t| t.sample_rms_b(p_t))?;
         // columns of the table → ENU matrix
         let ex = self.enu_velocity([1.0, 0.0, 0.0], 0.0);
         let ey = self.enu_velocity([0.0, 1.0, 0.0], 0.0);
@@ -267,6 +380,7 @@ impl AttachedAirwake {
     pub fn contains(&self, pos_enu_m: [f64; 3]) -> bool {
         let p_t = self.table_from_building(self.building_from_enu(pos_enu_m));
         self.table.sample_mean_b(p_t).is_some()
+            || self.fine.iter().any(|t| t.sample_mean_b(p_t).is_some())
     }
 
     /// Corners of the table region in the building frame after the symmetry turn

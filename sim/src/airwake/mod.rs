@@ -22,7 +22,9 @@ pub mod table;
 pub use analytic::AnalyticWake;
 pub use attach::{AttachedAirwake, DEFAULT_DIRECTION_TOLERANCE_DEG};
 pub use slice::{SliceField, SliceImage, SlicePlane, heat_rgba};
-pub use table::{AirwakeTable, FORMAT_VERSION, Frames, RefWind, TableBuilding};
+pub use table::{
+    AirwakeTable, FORMAT_VERSION, Frames, RefWind, Storage, TableBuilding, f16_error_bound_mps,
+};
 
 /// Errors of loading, validating and attaching airwake tables.
 #[derive(Debug, thiserror::Error)]
@@ -76,6 +78,12 @@ pub enum AirwakeError {
         scene_rel_deg: f64,
         residual_deg: f64,
         tolerance_deg: f64,
+    },
+    #[error("{path}: cannot be nested in `{base}`: {msg}")]
+    Nest {
+        path: String,
+        base: String,
+        msg: String,
     },
     #[error("bad wind: {0}")]
     BadWind(String),

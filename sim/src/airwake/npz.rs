@@ -1,4 +1,4 @@
-//! Minimal NumPy `.npy` / `.npz` reading and writing: little-endian `f4`, `f8`, `i4`, `i8`,
+//! Minimal NumPy `.npy` / `.npz` reading and writing: little-endian `f2`, `f4`, `f8`, `i4`, `i8`,
 //! `u1`, `u4` and unicode `U<n>` arrays in C order, inside a (deflated) zip archive, exactly as
 //! `numpy.savez_compressed` writes them and `numpy.load` reads them. Only what airwake tables
 //! need; the format is specified in the NumPy NEP 1 ("A simple file format for NumPy arrays").
@@ -9,6 +9,8 @@ use std::io::{Read, Seek, Write};
 /// Element data of one array.
 #[derive(Debug, Clone, PartialEq)]
 pub enum NpyData {
+    /// IEEE 754 binary16 (`<f2`), kept as its bit patterns.
+    F16(Vec<u16>),
     F32(Vec<f32>),
     F64(Vec<f64>),
     I32(Vec<i32>),
@@ -70,6 +72,7 @@ impl NpyArray {
     /// Number of elements stored.
     pub fn len(&self) -> usize {
         match &self.data {
+            NpyData::F16(v) => v.len(),
             NpyData::F32(v) => v.len(),
             NpyData::F64(v) => v.len(),
             NpyData::I32(v) => v.len(),
@@ -85,6 +88,10 @@ impl NpyArray {
     /// All elements as `f64` (numbers only).
     pub fn to_f64(&self) -> Option<Vec<f64>> {
         Some(match &self.data {
+            NpyData::F16(v) => v
+                .iter()
+                .map(|&x| half::f16::from_bits(x).to_f64())
+                .collect(),
             NpyData::F32(v) => v.iter().map(|&x| x as f64).collect(),
             NpyData::F64(v) => v.clone(),
             NpyData::I32(v) => v.iter().map(|&x| x as f64).collect(),
@@ -106,6 +113,7 @@ impl NpyArray {
     }
     fn descr(&self) -> String {
         match &self.data {
+            NpyData::F16(_) => "<f2".into(),
             NpyData::F32(_) => "<f4".into(),
             NpyData::F64(_) => "<f8".into(),
             NpyData::I32(_) => "<i4".into(),
@@ -169,6 +177,9 @@ pub fn encode_npy(a: &NpyArray) -> Vec<u8> {
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
     match &a.data {
+        NpyData::F16(v) => v
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
         NpyData::F32(v) => v
             .iter()
             .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
@@ -279,6 +290,15 @@ pub fn decode_npy(member: &str, b: &[u8]) -> Result<NpyArray, NpyError> {
         }
     };
     let data = match descr.as_str() {
+        "<f2" => {
+            need(2)?;
+            NpyData::F16(
+                body.chunks_exact(2)
+                    .take(n)
+                    .map(|c| u16::from_le_bytes([c[0], c[1]]))
+                    .collect(),
+            )
+        }
         "<f4" => {
             need(4)?;
             NpyData::F32(
@@ -354,7 +374,7 @@ pub fn decode_npy(member: &str, b: &[u8]) -> Result<NpyArray, NpyError> {
         d => {
             return Err(bad(
                 member,
-                format!("unsupported dtype {d} (supported: <f4 <f8 <i4 <i8 <u4 |u1 <U)"),
+                format!("unsupported dtype {d} (supported: <f2 <f4 <f8 <i4 <i8 <u4 |u1 <U)"),
             ));
         }
     };
@@ -441,6 +461,11 @@ mod tests {
     fn npy_round_trip_all_types() {
         let arrays = [
             NpyArray::f32_nd(vec![2, 3], vec![1.0, 2.0, 3.0, 4.0, 5.0, -6.5]),
+            NpyArray {
+                shape: vec![3],
+                // 1.0, -2.5 and the largest finite binary16 (65504), as numpy writes them
+                data: NpyData::F16(vec![0x3c00, 0xc100, 0x7bff]),
+            },
             NpyArray::scalar_f64(4.25),
             NpyArray::vec_i64(&[1, -2, 3]),
             NpyArray::string("baked by voltwake ✓"),

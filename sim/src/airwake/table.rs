@@ -76,6 +76,23 @@ pub struct AirwakeTable {
     pub provenance: String,
 }
 
+/// Element type of the velocity fields on disk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Storage {
+    /// IEEE binary32: exact.
+    #[default]
+    F32,
+    /// IEEE binary16: half the size; round-to-nearest with a relative error ≤ 2⁻¹¹ (4.9·10⁻⁴)
+    /// of each component, plus ≤ 2⁻²⁵ m/s absolute below 6.1·10⁻⁵ m/s (subnormals): ≤ 16 mm/s
+    /// below 32 m/s, ≤ 4 mm/s below 8 m/s. Components beyond ±65504 m/s cannot be stored.
+    F16,
+}
+
+/// Largest velocity component error of [`Storage::F16`] for a component of magnitude `v_mps`.
+pub fn f16_error_bound_mps(v_mps: f64) -> f64 {
+    (v_mps.abs() * 2f64.powi(-11)).max(2f64.powi(-25))
+}
+
 /// Most grid nodes an airwake table may have (2^27 ≈ 134 M: 1.6 GB per f32 frame of three
 /// components); a larger `dims` is refused at load.
 pub const MAX_TABLE_NODES: usize = 1 << 27;
@@ -225,9 +242,15 @@ impl AirwakeTable {
                 });
             }
             let v = match &arr.data {
+                NpyData::F16(v) => v
+                    .iter()
+                    .map(|&b| half::f16::from_bits(b).to_f32())
+                    .collect(),
                 NpyData::F32(v) => v.clone(),
                 NpyData::F64(v) => v.iter().map(|&x| x as f32).collect(),
-                _ => return Err(fmt(format!("`{name}` must be float32 or float64"))),
+                _ => {
+                    return Err(fmt(format!("`{name}` must be float16, float32 or float64")));
+                }
             };
             if v.len() != arr.shape_len() {
                 return Err(fmt(format!("`{name}` holds fewer values than its shape")));
@@ -302,8 +325,24 @@ impl AirwakeTable {
         })
     }
 
-    /// The arrays written to disk.
+    /// The arrays written to disk (velocity fields as float32).
     pub fn to_arrays(&self) -> BTreeMap<String, NpyArray> {
+        self.to_arrays_as(Storage::F32)
+    }
+
+    /// The arrays written to disk, velocity fields stored as `storage`.
+    pub fn to_arrays_as(&self, storage: Storage) -> BTreeMap<String, NpyArray> {
+        let field = |shape: Vec<usize>, v: &[f32]| match storage {
+            Storage::F32 => NpyArray::f32_nd(shape, v.to_vec()),
+            Storage::F16 => NpyArray {
+                shape,
+                data: NpyData::F16(
+                    v.iter()
+                        .map(|&x| half::f16::from_f32(x).to_bits())
+                        .collect(),
+                ),
+            },
+        };
         let [nx, ny, nz] = self.dims;
         let b = &self.building;
         let mut m = BTreeMap::new();
@@ -338,19 +377,10 @@ impl AirwakeTable {
             "ref_wind_height_m",
             NpyArray::scalar_f64(self.ref_wind.ref_height_m),
         );
-        put(
-            "mean_uvw",
-            NpyArray::f32_nd(vec![nz, ny, nx, 3], self.mean_uvw.clone()),
-        );
-        put(
-            "rms_uvw",
-            NpyArray::f32_nd(vec![nz, ny, nx, 3], self.rms_uvw.clone()),
-        );
+        put("mean_uvw", field(vec![nz, ny, nx, 3], &self.mean_uvw));
+        put("rms_uvw", field(vec![nz, ny, nx, 3], &self.rms_uvw));
         if let Some(f) = &self.frames {
-            put(
-                "frames_uvw",
-                NpyArray::f32_nd(vec![f.count, nz, ny, nx, 3], f.uvw.clone()),
-            );
+            put("frames_uvw", field(vec![f.count, nz, ny, nx, 3], &f.uvw));
             put("frame_interval_s", NpyArray::scalar_f64(f.interval_s));
         }
         put("provenance", NpyArray::string(&self.provenance));
@@ -360,12 +390,29 @@ impl AirwakeTable {
     /// Write the table atomically (temporary file beside it, then rename): an interrupted
     /// write never leaves a half-written table under `path`.
     pub fn save(&self, path: &Path) -> Result<(), AirwakeError> {
+        self.save_as(path, Storage::F32)
+    }
+
+    /// As [`Self::save`], velocity fields stored as `storage`.
+    pub fn save_as(&self, path: &Path, storage: Storage) -> Result<(), AirwakeError> {
+        if storage == Storage::F16 {
+            let big = |v: &[f32]| v.iter().any(|x| x.abs() > 65504.0);
+            if big(&self.mean_uvw)
+                || big(&self.rms_uvw)
+                || self.frames.as_ref().is_some_and(|f| big(&f.uvw))
+            {
+                return Err(AirwakeError::Format {
+                    path: path.display().to_string(),
+                    msg: "a velocity beyond ±65504 m/s cannot be stored as float16".into(),
+                });
+            }
+        }
         let io = |e: std::io::Error| AirwakeError::Io {
             path: path.display().to_string(),
             source: e,
         };
         let mut cur = std::io::Cursor::new(Vec::new());
-        write_npz(&mut cur, &self.to_arrays()).map_err(|e| AirwakeError::Format {
+        write_npz(&mut cur, &self.to_arrays_as(storage)).map_err(|e| AirwakeError::Format {
             path: path.display().to_string(),
             msg: e.to_string(),
         })?;
@@ -413,6 +460,25 @@ impl AirwakeTable {
             }
         }
         out
+    }
+
+    /// How deep a building-frame point lies inside the grid, as a blend weight: 0 on the
+    /// faces rising smoothly (smoothstep) to 1 at `band_m` inside; None outside.
+    pub fn interior_weight(&self, p_b: [f64; 3], band_m: f64) -> Option<f64> {
+        let hi = self.max_corner_m();
+        let mut d = f64::INFINITY;
+        for a in 0..3 {
+            let da = (p_b[a] - self.origin_m[a]).min(hi[a] - p_b[a]);
+            if da.is_nan() || da < -1e-9 {
+                return None;
+            }
+            d = d.min(da);
+        }
+        if band_m <= 0.0 {
+            return Some(1.0);
+        }
+        let x = (d / band_m).clamp(0.0, 1.0);
+        Some(x * x * (3.0 - 2.0 * x))
     }
 
     /// Mean velocity at a building-frame point, m/s (None outside the grid).

@@ -82,6 +82,7 @@ fn building(name: &str, w: f64, l: f64, h: f64, heading: f64) -> Building {
         airwake: Some(AirwakeAttachment {
             table: "x.npz".into(),
             scale_with_wind: true,
+            nested: vec![],
         }),
     }
 }
@@ -376,4 +377,133 @@ fn shipped_vertiport_table_loads_and_matches_its_scene_wind() {
     assert!((v[1] + u).abs() < 0.1 * u && v[0].abs() < 0.05 * u, "{v:?}");
     assert!(w.wind_enu_mps([0.0, 0.0, 45.0], 3.3).is_some());
     assert!(w.wind_enu_mps([0.0, 200.0, 45.0], 3.3).is_none());
+}
+
+/// A table of one constant velocity over a box (building 2 × 2 × 1 m, reference wind 2 m/s).
+fn constant_table(lo: [f64; 3], spacing: f64, dims: [usize; 3], v: [f32; 3]) -> AirwakeTable {
+    let mut t = linear_table(0);
+    t.origin_m = lo;
+    t.spacing_m = [spacing; 3];
+    t.dims = dims;
+    let n: usize = dims.iter().product();
+    t.mean_uvw = (0..n).flat_map(|_| v).collect();
+    t.rms_uvw = vec![0.1; 3 * n];
+    t
+}
+
+fn nested_pair() -> AttachedAirwake {
+    // base: 1 m spacing over [−10, 10]² × [0, 10], u = 1; fine: 0.25 m over [−2, 2]² × [2, 6],
+    // u = 3; blend band = the base spacing, 1 m
+    let base = constant_table([-10.0, -10.0, 0.0], 1.0, [21, 21, 11], [1.0, 0.0, 0.0]);
+    let fine = constant_table([-2.0, -2.0, 2.0], 0.25, [17, 17, 17], [3.0, 0.0, 0.0]);
+    let b = building("b", 2.0, 2.0, 1.0, 0.0);
+    AttachedAirwake::with_options(base.into(), &b, &wind(0.0, 0.0), false, 10.0)
+        .unwrap()
+        .with_nested(vec![("fine.npz".into(), fine)], "base.npz")
+        .unwrap()
+}
+
+#[test]
+fn nested_table_wins_inside_and_blends_continuously_into_the_base() {
+    let w = nested_pair();
+    let at = |x: f64, z: f64| {
+        w.wind_enu_mps(w.enu_from_building([x, 0.0, z]), 0.0)
+            .unwrap()[0]
+    };
+    // deep inside the fine table (≥ 1 m from every face): the fine value
+    assert!((at(0.0, 4.0) - 3.0).abs() < 1e-6);
+    assert!((at(0.99, 4.0) - 3.0).abs() < 1e-6);
+    // outside it: the base value
+    assert!((at(2.5, 4.0) - 1.0).abs() < 1e-6);
+    assert!((at(0.0, 7.0) - 1.0).abs() < 1e-6);
+    // on its face: the base value (weight 0), so no jump when crossing the face
+    assert!((at(2.0, 4.0) - 1.0).abs() < 1e-6);
+    // half-way through the band (0.5 m inside): smoothstep(0.5) = 0.5 → the mean of the two
+    assert!((at(1.5, 4.0) - 2.0).abs() < 1e-6);
+    // monotonic and continuous across the band: steps of 1 cm change u by < 0.05 m/s
+    let mut last = at(2.2, 4.0);
+    for i in 0..=120 {
+        let x = 2.2 - 0.01 * i as f64;
+        let u = at(x, 4.0);
+        assert!(
+            u >= last - 1e-9 && (u - last).abs() < 0.05,
+            "x = {x}: {last} → {u}"
+        );
+        last = u;
+    }
+    // the mean and RMS follow the same rule; contains() covers both tables
+    let m = w
+        .mean_wind_enu_mps(w.enu_from_building([0.0, 0.0, 4.0]))
+        .unwrap();
+    assert!((m[0] - 3.0).abs() < 1e-6);
+    assert!(w.contains(w.enu_from_building([0.0, 0.0, 4.0])));
+    assert!(!w.contains(w.enu_from_building([0.0, 0.0, 11.0])));
+    assert_eq!(w.nested_tables().count(), 1);
+}
+
+#[test]
+fn nested_tables_must_match_the_base_table() {
+    let base = constant_table([-10.0, -10.0, 0.0], 1.0, [21, 21, 11], [1.0, 0.0, 0.0]);
+    let b = building("b", 2.0, 2.0, 1.0, 0.0);
+    let attach = |fine: AirwakeTable| {
+        AttachedAirwake::with_options(base.clone().into(), &b, &wind(0.0, 0.0), false, 10.0)
+            .unwrap()
+            .with_nested(vec![("fine.npz".into(), fine)], "base.npz")
+            .unwrap_err()
+            .to_string()
+    };
+    let fine = || constant_table([-2.0, -2.0, 2.0], 0.25, [17, 17, 17], [3.0, 0.0, 0.0]);
+    let mut t = fine();
+    t.building.height_m = 1.5;
+    let e = attach(t);
+    assert!(
+        e.contains("fine.npz") && e.contains("base.npz") && e.contains("building"),
+        "{e}"
+    );
+    let mut t = fine();
+    t.ref_wind.speed_mps = 3.0;
+    assert!(attach(t).contains("reference wind"));
+    let mut t = fine();
+    t.ref_wind.from_rel_deg = 90.0;
+    assert!(attach(t).contains("reference wind"));
+    let mut t = fine();
+    t.spacing_m = [1.0; 3];
+    assert!(attach(t).contains("not finer"));
+}
+
+#[test]
+fn float16_storage_round_trips_within_its_stated_bound() {
+    let mut t = linear_table(3);
+    // speeds up to ±40 m/s and tiny ones
+    for (i, v) in t.mean_uvw.iter_mut().enumerate() {
+        *v = ((i as f32) * 0.731).sin() * 40.0 + if i % 7 == 0 { 1e-6 } else { 0.0 };
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("t16.npz");
+    t.save_as(&p, Storage::F16).unwrap();
+    let p32 = dir.path().join("t32.npz");
+    t.save(&p32).unwrap();
+    let back = AirwakeTable::load(&p).unwrap();
+    let mut worst = 0f64;
+    for (a, b) in t.mean_uvw.iter().zip(&back.mean_uvw) {
+        let err = (*a as f64 - *b as f64).abs();
+        assert!(err <= f16_error_bound_mps(*a as f64) * 1.0001, "{a} → {b}");
+        worst = worst.max(err);
+    }
+    // the bound is tight (a 40 m/s component loses up to 2⁻¹¹·32 … 2⁻¹¹·40 m/s) and nonzero
+    assert!(worst > 1e-3 && worst <= 40.0 * 2f64.powi(-11));
+    let f0 = t.frames.as_ref().unwrap();
+    let f1 = back.frames.as_ref().unwrap();
+    assert_eq!(f0.count, f1.count);
+    assert_eq!(f0.uvw, f1.uvw); // small integers are exact in binary16
+    // half the bytes of the float32 file for the velocity fields (compressed, so roughly)
+    let (s16, s32) = (
+        std::fs::metadata(&p).unwrap().len(),
+        std::fs::metadata(&p32).unwrap().len(),
+    );
+    assert!(s16 < s32, "{s16} vs {s32}");
+    // a component float16 cannot hold is refused, naming the file
+    t.mean_uvw[0] = 7.0e4;
+    let e = t.save_as(&p, Storage::F16).unwrap_err().to_string();
+    assert!(e.contains("t16.npz") && e.contains("float16"), "{e}");
 }

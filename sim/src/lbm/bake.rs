@@ -16,6 +16,8 @@
 use super::LbmError;
 use super::kernel::Collision;
 use super::lattice::{Lattice, Periodic, flag};
+use super::nest::{NestConfig, NestPlan, build_fine, plan_nest};
+use super::sample::{Gather, TableAccum, TableGrid};
 use super::units::LatticeUnits;
 use super::voxel::{Grid, StandingBox, voxelise_box};
 use crate::airwake::{AirwakeTable, Frames, RefWind, TableBuilding};
@@ -65,6 +67,8 @@ pub struct BakeConfig {
     pub max_memory_bytes: Option<u64>,
     /// Free text stored in the table (the command line).
     pub provenance: String,
+    /// A nested finer lattice and its tables (see [`super::nest`]).
+    pub nest: Option<NestConfig>,
 }
 
 impl BakeConfig {
@@ -92,6 +96,7 @@ impl BakeConfig {
             sample_every: None,
             max_memory_bytes: None,
             provenance: String::new(),
+            nest: None,
         }
     }
 }
@@ -121,6 +126,7 @@ pub struct BakePlan {
     pub memory_bytes: u64,
     /// Other buildings of the scene that reach into the domain.
     pub others: Vec<Building>,
+    pub nest: Option<NestPlan>,
 }
 
 impl BakePlan {
@@ -129,6 +135,21 @@ impl BakePlan {
     }
     pub fn total_steps(&self) -> u64 {
         self.transient_steps + self.sample_steps
+    }
+    /// Coarse step at which the nested fine lattice starts (None without one).
+    pub fn fine_start_step(&self) -> Option<u64> {
+        self.nest.as_ref().map(|n| {
+            self.transient_steps
+                .saturating_sub(n.transient_coarse_steps)
+        })
+    }
+    /// Cell updates of the whole bake, both lattices.
+    pub fn cell_updates(&self) -> u64 {
+        let fine = match (&self.nest, self.fine_start_step()) {
+            (Some(n), Some(s0)) => n.cells() * (self.total_steps() - s0 - 1) * n.ratio,
+            _ => 0,
+        };
+        self.cells() * self.total_steps() + fine
     }
 }
 
@@ -153,6 +174,8 @@ pub struct BakeReport {
     pub plan: BakePlan,
     /// Statistics samples taken.
     pub samples: u64,
+    /// The nested fine tables, by name (empty without a nest).
+    pub fine: Vec<(String, AirwakeTable)>,
 }
 
 /// Memory available to this process, bytes (`MemAvailable` of /proc/meminfo; 8 GB if unknown).
@@ -399,6 +422,23 @@ pub fn plan_bake(scene: &Scene, cfg: &BakeConfig) -> Result<BakePlan, LbmError> 
         + cells * 16
         + table_nodes * (6 * 8 + 8 * 4 + 8 * 4)
         + cfg.frames as u64 * table_nodes * 12;
+    let nest = match &cfg.nest {
+        None => None,
+        Some(nc) => Some(plan_nest(
+            nc,
+            &grid,
+            dims,
+            &units,
+            yaw,
+            sample_steps,
+            wind_mps,
+            u_max,
+            cfg.u_lattice,
+            cfg.nu_m2_s,
+            cfg.smagorinsky_c > 0.0,
+        )?),
+    };
+    let memory_bytes = memory_bytes + nest.as_ref().map_or(0, |n| n.memory_bytes);
     let limit = cfg
         .max_memory_bytes
         .unwrap_or_else(|| (available_memory_bytes() as f64 * 0.8) as u64);
@@ -444,6 +484,7 @@ pub fn plan_bake(scene: &Scene, cfg: &BakeConfig) -> Result<BakePlan, LbmError> 
         frame_every,
         memory_bytes,
         others,
+        nest,
     })
 }
 
@@ -468,6 +509,27 @@ fn other_box(
         height_m: o.height_m,
         yaw_rad: to - o.heading_deg.to_radians() - std::f64::consts::FRAC_PI_2,
     }
+}
+
+/// The target building and the others reaching into the domain, in the lattice frame.
+fn solid_boxes(plan: &BakePlan) -> Vec<StandingBox> {
+    let b = &plan.building;
+    let mut out = vec![StandingBox {
+        centre_xy_m: [0.0, 0.0],
+        base_z_m: 0.0,
+        half_xy_m: [0.5 * b.width_m, 0.5 * b.length_m],
+        height_m: b.height_m,
+        yaw_rad: plan.yaw_rad,
+    }];
+    let to = (plan.wind_from_deg + 180.0).to_radians();
+    let (sto, cto) = to.sin_cos();
+    let base0 = b.base_alt_msl_m.unwrap_or(0.0);
+    out.extend(
+        plan.others
+            .iter()
+            .map(|o| other_box(o, b, base0, sto, cto, to)),
+    );
+    out
 }
 
 /// Build the lattice of a plan: boundaries, buildings, initial flow.
@@ -497,25 +559,8 @@ pub fn build_lattice(plan: &BakePlan) -> Lattice {
             }
         }
     }
-    let b = &plan.building;
-    let target = StandingBox {
-        centre_xy_m: [0.0, 0.0],
-        base_z_m: 0.0,
-        half_xy_m: [0.5 * b.width_m, 0.5 * b.length_m],
-        height_m: b.height_m,
-        yaw_rad: plan.yaw_rad,
-    };
-    voxelise_box(&mut lat, &plan.grid, &target, flag::SOLID);
-    let to = (plan.wind_from_deg + 180.0).to_radians();
-    let (sto, cto) = to.sin_cos();
-    let base0 = b.base_alt_msl_m.unwrap_or(0.0);
-    for o in &plan.others {
-        voxelise_box(
-            &mut lat,
-            &plan.grid,
-            &other_box(o, b, base0, sto, cto, to),
-            flag::SOLID,
-        );
+    for b in solid_boxes(plan) {
+        voxelise_box(&mut lat, &plan.grid, &b, flag::SOLID);
     }
     lat.refresh_fast_flags();
     // initial and inflow state: the inflow profile everywhere
@@ -537,93 +582,6 @@ pub fn build_lattice(plan: &BakePlan) -> Lattice {
     lat
 }
 
-/// Precomputed trilinear gather of the lattice velocity at the table nodes.
-struct Gather {
-    /// Lower corner cell index per node (u32::MAX: outside the lattice).
-    base: Vec<u32>,
-    /// Fractions along x, y, z per node.
-    frac: Vec<[f32; 3]>,
-}
-
-fn make_gather(plan: &BakePlan) -> Gather {
-    let [tnx, tny, tnz] = plan.table_dims;
-    let ts = plan.cfg.spacing_m;
-    let [nx, ny, nz] = plan.dims;
-    let (s, c) = plan.yaw_rad.sin_cos();
-    let n = tnx * tny * tnz;
-    let mut base = Vec::with_capacity(n);
-    let mut frac = Vec::with_capacity(n);
-    for k in 0..tnz {
-        for j in 0..tny {
-            for i in 0..tnx {
-                let pb = [
-                    plan.table_origin_m[0] + i as f64 * ts,
-                    plan.table_origin_m[1] + j as f64 * ts,
-                    plan.table_origin_m[2] + k as f64 * ts,
-                ];
-                // building frame → lattice frame: turn by yaw
-                let pl = [pb[0] * c - pb[1] * s, pb[0] * s + pb[1] * c, pb[2]];
-                let q = plan.grid.cell_coords(pl);
-                let fl = q.map(f64::floor);
-                let ok = (0..3).all(|a| fl[a] >= 0.0 && (fl[a] as usize) + 1 < plan.dims[a]);
-                if ok {
-                    let (bi, bj, bk) = (fl[0] as usize, fl[1] as usize, fl[2] as usize);
-                    base.push((bi + nx * (bj + ny * bk)) as u32);
-                    frac.push([
-                        (q[0] - fl[0]) as f32,
-                        (q[1] - fl[1]) as f32,
-                        (q[2] - fl[2]) as f32,
-                    ]);
-                } else {
-                    base.push(u32::MAX);
-                    frac.push([0.0; 3]);
-                }
-            }
-        }
-    }
-    let _ = nz;
-    Gather { base, frac }
-}
-
-/// Velocities at the table nodes in the building frame, m/s, from the macroscopic field.
-fn gather_velocities(plan: &BakePlan, g: &Gather, mac: &[f32], out: &mut [[f32; 3]]) {
-    use rayon::prelude::*;
-    let [nx, ny, nz] = plan.dims;
-    let n = nx * ny * nz;
-    let scale = (plan.units.dx_m / plan.units.dt_s) as f32;
-    let (s, c) = (plan.yaw_rad.sin() as f32, plan.yaw_rad.cos() as f32);
-    out.par_iter_mut()
-        .zip(g.base.par_iter().zip(g.frac.par_iter()))
-        .for_each(|(o, (&b, f))| {
-            if b == u32::MAX {
-                *o = [0.0; 3];
-                return;
-            }
-            let b = b as usize;
-            let mut v = [0f32; 3];
-            for dk in 0..2 {
-                let wz = if dk == 0 { 1.0 - f[2] } else { f[2] };
-                for dj in 0..2 {
-                    let wy = if dj == 0 { 1.0 - f[1] } else { f[1] };
-                    for di in 0..2 {
-                        let wx = if di == 0 { 1.0 - f[0] } else { f[0] };
-                        let idx = b + di + nx * (dj + ny * dk);
-                        let w = wx * wy * wz;
-                        for a in 0..3 {
-                            v[a] += w * mac[(a + 1) * n + idx];
-                        }
-                    }
-                }
-            }
-            // lattice frame → building frame: turn by −yaw
-            *o = [
-                scale * (v[0] * c + v[1] * s),
-                scale * (-v[0] * s + v[1] * c),
-                scale * v[2],
-            ];
-        });
-}
-
 /// Allocate, run and sample a planned bake.
 pub fn run_bake(plan: &BakePlan, progress: BakeProgress) -> Result<BakeReport, LbmError> {
     let mut lat = build_lattice(plan);
@@ -633,17 +591,26 @@ pub fn run_bake(plan: &BakePlan, progress: BakeProgress) -> Result<BakeReport, L
         force: [0.0; 3],
         u_limit: 0.35,
     };
-    let gather = make_gather(plan);
-    let nodes = gather.base.len();
-    let mut vel = vec![[0f32; 3]; nodes];
-    let mut sum = vec![[0f64; 3]; nodes];
-    let mut sum2 = vec![[0f64; 3]; nodes];
+    let scale = plan.units.dx_m / plan.units.dt_s;
+    let table_grid = TableGrid {
+        origin_b_m: plan.table_origin_m,
+        spacing_m: plan.cfg.spacing_m,
+        dims: plan.table_dims,
+    };
+    let mut acc = TableAccum::new(
+        Gather::new(&plan.grid, plan.dims, plan.yaw_rad, scale, &table_grid),
+        plan.cfg.frames,
+    );
     let frames_wanted = plan.cfg.frames;
-    let mut frames: Vec<f32> = Vec::with_capacity(frames_wanted * nodes * 3);
     let frame_start = plan.total_steps() - plan.frame_every * frames_wanted as u64;
+    let fine_start = plan.fine_start_step();
+    let mut fine = None;
+    let window_fine = plan
+        .nest
+        .as_ref()
+        .map_or(0, |n| plan.sample_steps * n.ratio);
     let mut mac: Vec<f32> = Vec::new();
     let total = plan.total_steps();
-    let mut samples = 0u64;
     for s in 0..total {
         if progress.cancel.load(Ordering::Relaxed) {
             return Err(LbmError::Cancelled(s));
@@ -653,49 +620,98 @@ pub fn run_bake(plan: &BakePlan, progress: BakeProgress) -> Result<BakeReport, L
         let take_frame = frames_wanted > 0
             && s >= frame_start
             && (s - frame_start).is_multiple_of(plan.frame_every)
-            && frames.len() < frames_wanted * nodes * 3;
-        let want_mac = take_stat || take_frame;
+            && !acc.frames_full();
+        let fine_on = fine_start.is_some_and(|f0| s >= f0);
+        let want_mac = take_stat || take_frame || fine_on;
         lat.step(&col, s, if want_mac { Some(&mut mac) } else { None })?;
-        if want_mac {
-            gather_velocities(plan, &gather, &mac, &mut vel);
-            if take_stat {
-                samples += 1;
-                for ((v, a), b) in vel.iter().zip(sum.iter_mut()).zip(sum2.iter_mut()) {
-                    for c in 0..3 {
-                        let x = v[c] as f64;
-                        a[c] += x;
-                        b[c] += x * x;
-                    }
-                }
-            }
-            if take_frame {
-                frames.extend(vel.iter().flat_map(|v| v.iter().copied()));
-            }
+        acc.take(&mac, take_stat, take_frame);
+        if let (true, Some(np)) = (fine_on, &plan.nest) {
+            let f = fine.get_or_insert_with(|| {
+                build_fine(
+                    np,
+                    &solid_boxes(plan),
+                    &lat,
+                    &plan.grid,
+                    plan.yaw_rad,
+                    plan.cfg.smagorinsky_c,
+                )
+            });
+            f.advance(np, &mac, lat.cells(), in_window, window_fine)?;
         }
         (progress.on_step)(s + 1, total);
     }
-    let ns = samples.max(1) as f64;
-    let mut mean_uvw = Vec::with_capacity(nodes * 3);
-    let mut rms_uvw = Vec::with_capacity(nodes * 3);
-    for (a, b) in sum.iter().zip(&sum2) {
-        for c in 0..3 {
-            let m = a[c] / ns;
-            mean_uvw.push(m as f32);
-            rms_uvw.push((b[c] / ns - m * m).max(0.0).sqrt() as f32);
-        }
-    }
-    let b = &plan.building;
+    let samples = acc.samples;
+    let (mean_uvw, rms_uvw, frames) = acc.finish();
+    let nodes = table_grid.nodes();
     let frames = (frames_wanted > 0).then(|| Frames {
         interval_s: plan.frame_every as f64 * plan.units.dt_s,
         count: frames.len() / (nodes * 3),
         uvw: frames,
     });
+    let table = make_table(
+        plan,
+        &table_grid,
+        mean_uvw,
+        rms_uvw,
+        frames,
+        describe(plan, samples, None),
+    );
+    let mut fine_tables = Vec::new();
+    if let (Some(np), Some(f)) = (&plan.nest, fine) {
+        let fine_steps = f.steps;
+        for (tp, acc) in np.tables.iter().zip(f.accums) {
+            let samples = acc.samples;
+            let (mean, rms, fr) = acc.finish();
+            let nodes = tp.nodes() as usize;
+            let frames = (np.cfg.frames > 0).then(|| Frames {
+                interval_s: np.frame_every as f64 * np.units.dt_s,
+                count: fr.len() / (nodes * 3),
+                uvw: fr,
+            });
+            let text = describe(
+                plan,
+                samples,
+                Some(format!(
+                    "nested table `{}` from the fine lattice: dx = {} m, dt = {:.5} s, tau0 = \
+                     {:.6}, {} × {} × {} cells at lattice origin ({:.2}, {:.2}, {:.2}) m, {} fine \
+                     steps ({} per coarse step), driven on its faces by the coarse lattice \
+                     (one-way), {samples} samples",
+                    tp.name,
+                    np.units.dx_m,
+                    np.units.dt_s,
+                    np.units.tau0,
+                    np.dims[0],
+                    np.dims[1],
+                    np.dims[2],
+                    np.grid.origin_m[0],
+                    np.grid.origin_m[1],
+                    np.grid.origin_m[2],
+                    fine_steps,
+                    np.ratio
+                )),
+            );
+            fine_tables.push((
+                tp.name.clone(),
+                make_table(plan, &tp.grid(), mean, rms, frames, text),
+            ));
+        }
+    }
+    Ok(BakeReport {
+        table,
+        plan: plan.clone(),
+        samples,
+        fine: fine_tables,
+    })
+}
+
+fn describe(plan: &BakePlan, samples: u64, fine: Option<String>) -> String {
+    let b = &plan.building;
     let u = &plan.units;
-    let provenance = format!(
+    format!(
         "voltwake LBM bake (D3Q19, regularised BGK + Smagorinsky C_s = {cs}); building `{name}` \
          {w} × {l} × {h} m; wind {ws:.3} m/s from {wd}° ({prof:?}); lattice dx = {dx} m, dt = \
          {dt:.5} s, tau0 = {tau:.6}, u_lattice(max) = {ul}; domain {nx} × {ny} × {nz} cells; \
-         {tr} transient + {sa} sampled steps, {samples} samples{cmd}",
+         {tr} transient + {sa} sampled steps, {samples} samples{fine}{cmd}",
         cs = plan.cfg.smagorinsky_c,
         name = b.name,
         w = b.width_m,
@@ -713,16 +729,28 @@ pub fn run_bake(plan: &BakePlan, progress: BakeProgress) -> Result<BakeReport, L
         nz = plan.dims[2],
         tr = plan.transient_steps,
         sa = plan.sample_steps,
+        fine = fine.map(|f| format!("; {f}")).unwrap_or_default(),
         cmd = if plan.cfg.provenance.is_empty() {
             String::new()
         } else {
             format!("; command: {}", plan.cfg.provenance)
         }
-    );
-    let table = AirwakeTable {
-        origin_m: plan.table_origin_m,
-        spacing_m: [plan.cfg.spacing_m; 3],
-        dims: plan.table_dims,
+    )
+}
+
+fn make_table(
+    plan: &BakePlan,
+    g: &TableGrid,
+    mean_uvw: Vec<f32>,
+    rms_uvw: Vec<f32>,
+    frames: Option<Frames>,
+    provenance: String,
+) -> AirwakeTable {
+    let b = &plan.building;
+    AirwakeTable {
+        origin_m: g.origin_b_m,
+        spacing_m: [g.spacing_m; 3],
+        dims: g.dims,
         building: TableBuilding {
             width_m: b.width_m,
             length_m: b.length_m,
@@ -741,12 +769,7 @@ pub fn run_bake(plan: &BakePlan, progress: BakeProgress) -> Result<BakeReport, L
         rms_uvw,
         frames,
         provenance,
-    };
-    Ok(BakeReport {
-        table,
-        plan: plan.clone(),
-        samples,
-    })
+    }
 }
 
 /// Plan and run in one call.

@@ -9,7 +9,9 @@
 //!   per-cell kernel it is checked against;
 //! - [`units`]: lattice ↔ physical conversion and the stability checks;
 //! - [`voxel`]: buildings (oriented boxes) and spheres onto the lattice;
-//! - [`bake`]: scene building → wind-aligned domain → run → airwake table;
+//! - [`bake`]: scene building → wind-aligned domain → run → airwake table; [`nest`]: a finer
+//!   lattice inside it (one-way concurrent nesting) for finer tables; `sample`: lattice →
+//!   table nodes (trilinear gather, mean / RMS / frames);
 //! - [`vti`]: ParaView ImageData export; [`bench`]: MLUPS and memory bandwidth;
 //! - [`validation`]: the reference cases (Poiseuille, lid-driven cavity, sphere) and their
 //!   published data.
@@ -20,8 +22,10 @@ mod collide;
 pub mod kernel;
 pub mod lattice;
 mod links;
+pub mod nest;
 #[cfg(test)]
 mod reference;
+mod sample;
 pub mod units;
 pub mod validation;
 pub mod voxel;
@@ -67,6 +71,8 @@ pub enum LbmError {
         speed: f32,
         limit: f32,
     },
+    #[error("nested fine lattice: {0}")]
+    FineLattice(Box<LbmError>),
     #[error("cancelled at step {0}; nothing was written")]
     Cancelled(u64),
     #[error(transparent)]

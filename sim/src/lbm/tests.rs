@@ -182,3 +182,69 @@ fn bench_smoke_reports_consistent_numbers() {
     assert!((r.roofline_fraction - r.mlups / roof).abs() < 1e-9);
     assert_eq!(r.bytes_per_cell_update, 152.0);
 }
+
+#[test]
+fn nested_bake_refuses_bad_nests_before_allocating() {
+    use super::nest::{NestConfig, NestTableSpec};
+    let scene = vertiport_scene();
+    let roof = || NestTableSpec {
+        name: "roof".into(),
+        lo_b_m: [-22.0, -22.0, 28.0],
+        hi_b_m: [22.0, 22.0, 44.0],
+    };
+    let with = |n: NestConfig| {
+        let mut c = BakeConfig::new("vertiport", 2.5);
+        c.lattice_spacing_m = Some(1.5);
+        c.nest = Some(n);
+        plan_bake(&scene, &c)
+    };
+    // a good nest: ratio 3, the fine step a third of the coarse one, faces aligned
+    let p = with(NestConfig::new(0.5, vec![roof()])).unwrap();
+    let n = p.nest.as_ref().unwrap();
+    assert_eq!(n.ratio, 3);
+    assert!((3.0 * n.units.dt_s - p.units.dt_s).abs() < 1e-12);
+    assert_eq!(n.tables[0].dims, [89, 89, 33]);
+    // the building's upwind face (lattice x of its windward face) lies on a fine cell face
+    let face_x = -20.0; // wind from the north: lattice x = −y_b
+    let q = (face_x - n.grid.origin_m[0]) / n.grid.dx_m - 0.5;
+    assert!((q - q.round()).abs() < 1e-9, "{q}");
+    assert!(p.memory_bytes > n.memory_bytes && p.cell_updates() > p.cells() * p.total_steps());
+    // spacing not the coarse one over an integer
+    let e = with(NestConfig::new(0.7, vec![roof()]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("nest.lattice_spacing_m") && e.contains("integer"),
+        "{e}"
+    );
+    // a table reaching out of the coarse domain
+    let mut far = roof();
+    far.hi_b_m[1] = 500.0;
+    let e = with(NestConfig::new(0.5, vec![far]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not inside the coarse domain"), "{e}");
+    // an empty or inverted box, a bad or repeated name
+    let mut inv = roof();
+    inv.hi_b_m[2] = 20.0;
+    let e = with(NestConfig::new(0.5, vec![inv]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tables[0]") && e.contains("increasing"), "{e}");
+    let mut bad = roof();
+    bad.name = "a/b".into();
+    let e = with(NestConfig::new(0.5, vec![bad]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tables[0].name"), "{e}");
+    let e = with(NestConfig::new(0.5, vec![roof(), roof()]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("used twice"), "{e}");
+    // more frames than the sampling window holds
+    let mut many = NestConfig::new(0.5, vec![roof()]);
+    many.frames = 100_000;
+    let e = with(many).unwrap_err().to_string();
+    assert!(e.contains("do not fit"), "{e}");
+    assert!(with(NestConfig::new(0.5, vec![])).is_err());
+}

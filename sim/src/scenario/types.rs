@@ -422,6 +422,11 @@ pub struct AirwakeAttachment {
     /// it to the scene's wind direction (default true).
     #[serde(default = "yes")]
     pub scale_with_wind: bool,
+    /// Finer tables of the same building and wind (a nested bake) over parts of `table`'s
+    /// region, relative to the scene: each point takes the finest table that holds it, blended
+    /// into `table` near the fine table's faces.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub nested: Vec<PathBuf>,
 }
 
 fn yes() -> bool {

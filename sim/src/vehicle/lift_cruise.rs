@@ -418,12 +418,39 @@ pub fn scene_airwakes(
             message,
         };
         let path = loaded.resolve(&att.table);
-        let table = crate::airwake::AirwakeTable::load(&path).map_err(|e| bad(e.to_string()))?;
         let base = b
             .base_alt_msl_m
             .or_else(|| ground.height_msl_m(b.east_m, b.north_m))
             .unwrap_or(0.0);
+        // the base table and its nested ones are read in parallel (inflating and converting
+        // tens of MB is most of a lift+cruise scene's start-up)
+        let paths: Vec<std::path::PathBuf> = std::iter::once(path.clone())
+            .chain(att.nested.iter().map(|n| loaded.resolve(n)))
+            .collect();
+        let tables: Vec<_> = {
+            use rayon::prelude::*;
+            paths
+                .par_iter()
+                .map(|p| crate::airwake::AirwakeTable::load(p))
+                .collect()
+        };
+        let mut tables = tables.into_iter();
+        let table = tables
+            .next()
+            .expect("the base table was read")
+            .map_err(|e| bad(e.to_string()))?;
+        let mut nested = Vec::with_capacity(att.nested.len());
+        for (k, t) in tables.enumerate() {
+            let t = t.map_err(|e| LiftCruiseError::Invalid {
+                file: loaded.path.display().to_string(),
+                field: format!("buildings[{i}].airwake.nested[{k}]"),
+                message: e.to_string(),
+            })?;
+            nested.push((paths[k + 1].display().to_string(), t));
+        }
         let wake = crate::airwake::AttachedAirwake::new(table, b, &loaded.scene.wind)
+            .map_err(|e| bad(e.to_string()))?
+            .with_nested(nested, &path.display().to_string())
             .map_err(|e| bad(e.to_string()))?
             .with_base_alt_msl_m(base);
         out.push((b.name.clone(), wake));

@@ -95,10 +95,12 @@ pub type BoxedWind = Box<dyn WindField>;
 /// The scene's airwake tables, each attached to its building (placed at the building's pose,
 /// scaled and turned to the scene wind: [`crate::airwake::AttachedAirwake`]), as one wind field.
 ///
-/// Sampling is trilinear in space and linear in time between the table's frames, every tick at
-/// every point asked for (the CG and the nine hubs): one sample is two 8-node trilinear blends
-/// of `f32` data (< 0.1 µs), so sub-rating it would save nothing measurable while aliasing the
-/// wake's eddies, which the rotors pass through in a few tenths of a second at a 2.5 m spacing.
+/// Sampling is trilinear in space and linear in time between the table's frames, from the
+/// finest nested table that holds the point (blended into the base table near its faces), every
+/// tick at every point asked for (the CG and the nine hubs): one sample is two 8-node
+/// trilinear blends of `f32` data (four in a blend band, < 0.2 µs), so sub-rating it would save
+/// nothing measurable while aliasing the wake's eddies, which the rotors pass through in a
+/// tenth of a second at the 0.5 m spacing of the fine tables.
 ///
 /// A point inside several tables takes the first (scene order). A point outside every table is
 /// `None`: the vehicle ends the run with `LeftDomain` and the time.
