@@ -92,11 +92,7 @@ pub fn recording_id(scene: &LoadedScene) -> String {
     crate::state::scene_to_toml(&scene.scene)
         .unwrap_or_default()
         .hash(&mut h);
-    format!(
-        "voltwake-{}-{:016x}",
-        scene.scene.name.replace(' ', "_"),
-        h.finish()
-    )
+    voltwake_sim::recorder::recording_id(&scene.scene.name, h.finish())
 }
 
 /// Where a run's recording goes, as set up before the run starts.
@@ -248,6 +244,14 @@ pub fn recorder_for(scene: &LoadedScene, opts: &RunOptions) -> RecorderSetup {
                 Err(e) => setup
                     .notes
                     .push(format!("cannot save {}: {e}", p.display())),
+            }
+        }
+        for r in &sinks {
+            // the whole scene name once, as the recording's name (the id carries a short form)
+            if let Err(e) = r.send_recording_name(&scene.scene.name) {
+                setup
+                    .notes
+                    .push(format!("cannot write the recording's name: {e}"));
             }
         }
         if !sinks.is_empty() {

@@ -52,11 +52,7 @@ pub fn recording_id(loaded: &LoadedScene, set: &[String]) -> String {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     loaded.scene.name.hash(&mut h);
     set.hash(&mut h);
-    format!(
-        "voltwake-{}-{:016x}",
-        loaded.scene.name.replace(' ', "_"),
-        h.finish()
-    )
+    voltwake_sim::recorder::recording_id(&loaded.scene.name, h.finish())
 }
 
 fn viewer_available() -> bool {
@@ -101,10 +97,13 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let mut rerun = match &sink {
-        Some(s) => Some(
-            RerunRecorder::new(s, &recording_id(&loaded, &args.set))
-                .context("cannot open the Rerun recording")?,
-        ),
+        Some(s) => Some({
+            let r = RerunRecorder::new(s, &recording_id(&loaded, &args.set))
+                .context("cannot open the Rerun recording")?;
+            r.send_recording_name(&loaded.scene.name)
+                .context("cannot write the recording's name")?;
+            r
+        }),
         None => None,
     };
     let mut csv = args.csv.as_ref().map(|_| CsvRecorder::new());

@@ -1,8 +1,8 @@
 //! Mean flow along the roof centreline and in the wake of the reference building for a bake
 //! configuration like the one of the roof test:
 //! `cargo run -p voltwake-sim --no-default-features --example lbm_roof_probe -- [SPACING_M] [TOP_H] [C_S] [DOWNSTREAM_H] [TRANSIENT_FLOW_THROUGHS]`,
-//! `… -- shipped` (the shipped table) or `… -- DX 0 cli` (the shipped table's bake command on a
-//! DX lattice).
+//! `… -- shipped` (the shipped base table) or `… -- DX 0 cli` (the single-lattice bake command
+//! of the table shipped until 2026-12-21, on a DX lattice).
 
 use std::sync::atomic::AtomicBool;
 use voltwake_sim::lbm::BakeProgress;
@@ -54,7 +54,8 @@ fn main() {
     .scene;
     let mut c = BakeConfig::new("vertiport", dx);
     if args.get(3).map(String::as_str) == Some("cli") {
-        // the shipped table's command (CLI defaults) on a `dx` lattice, 2.5 m table
+        // the single-lattice command of the table shipped until 2026-12-21 (CLI defaults) on a
+        // `dx` lattice, 2.5 m table
         c = BakeConfig::new("vertiport", 2.5);
         c.lattice_spacing_m = Some(dx);
         c.u_lattice = 0.1;

@@ -17,7 +17,7 @@
 //! behind the leeward face.
 //!
 //! Resolution: the reversed layer under the shear layer that separates at the windward edge
-//! is thin there; at 12 cells per building height (2.5 m, the shipped table) the first cell
+//! is thin there; at 12 cells per building height (2.5 m, the table shipped until 2026-12-21) the first cell
 //! above the roof still moves forward over the first 12 m and reverses only further back;
 //! at 18 cells per height in this test's domain (1.25 H each side, 2.2 H high: 16 % blockage,
 //! which strengthens the separation) it is reversed from ≈ 7.5 m (19 % of the roof length)

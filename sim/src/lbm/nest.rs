@@ -355,7 +355,7 @@ pub(crate) fn plan_nest(
     let nodes: u64 = tables.iter().map(NestTablePlan::nodes).sum();
     let memory_bytes = Lattice::bytes_for(cells as usize)
         + cells * 16
-        + boundary * (8 * 4 + 8 * 4 + 8)
+        + boundary * (8 * 4 + 8 * 4 + 8 + 19 * 4)
         + nodes * (6 * 8 + 8 * 4 + 8 * 4)
         + cfg.frames as u64 * nodes * 12;
     Ok(NestPlan {
@@ -451,6 +451,8 @@ pub(crate) struct FineLevel {
     bc_stencil: Vec<Option<CoarseStencil>>,
     bc_prev: Vec<[f32; 4]>,
     bc_next: Vec<[f32; 4]>,
+    /// The boundary cells' next populations.
+    bc_buf: Vec<[f32; super::lattice::Q]>,
     pub accums: Vec<TableAccum>,
     mac: Vec<f32>,
     /// Fine steps taken, and the fine step at which sampling (and frames) start.
@@ -553,6 +555,7 @@ pub(crate) fn build_fine(
         bc_stencil,
         bc_prev: vec![[1.0, 0.0, 0.0, 0.0]; nb],
         bc_next: vec![[1.0, 0.0, 0.0, 0.0]; nb],
+        bc_buf: vec![[0.0; super::lattice::Q]; nb],
         accums,
         mac: Vec::new(),
         steps: 0,
@@ -579,33 +582,44 @@ impl FineLevel {
     /// sampling noise.
     fn apply_boundary(&mut self, w: f32) {
         use super::lattice::{C, Q, feq};
+        use rayon::prelude::*;
         let n = self.lat.cells();
-        for (b, &c) in self.bc_cells.iter().enumerate() {
-            let (a, z) = (self.bc_prev[b], self.bc_next[b]);
-            let v: [f32; 4] = std::array::from_fn(|k| a[k] + w * (z[k] - a[k]));
-            let (rho_c, u_c) = (v[0], [v[1], v[2], v[3]]);
-            let c = c as usize;
-            let inner = self.bc_inner[b];
-            if inner == u32::MAX {
-                self.lat.set_equilibrium(c, rho_c, u_c);
-                continue;
-            }
-            let m = inner as usize;
-            let g: [f32; Q] = std::array::from_fn(|i| self.lat.f_src[i * n + m]);
-            let rho_m: f32 = g.iter().sum();
-            let mut j = [0f32; 3];
-            for (i, gi) in g.iter().enumerate() {
-                for k in 0..3 {
-                    j[k] += C[i][k] as f32 * gi;
+        let src = &self.lat.f_src;
+        let (cells, inner) = (&self.bc_cells, &self.bc_inner);
+        let (prev, next) = (&self.bc_prev, &self.bc_next);
+        // computed in parallel (each from its own neighbour), then written plane by plane
+        self.bc_buf
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(b, out)| {
+                let (a, z) = (prev[b], next[b]);
+                let v: [f32; 4] = std::array::from_fn(|k| a[k] + w * (z[k] - a[k]));
+                let (rho_c, u_c) = (v[0], [v[1], v[2], v[3]]);
+                if inner[b] == u32::MAX {
+                    *out = std::array::from_fn(|i| feq(i, rho_c, u_c));
+                    return;
                 }
-            }
-            let u_m = j.map(|x| x / rho_m);
-            // the coarse velocity with the neighbour's density and non-equilibrium part
-            let (rho, u) = (rho_m, u_c);
-            for i in 0..Q {
-                let f = feq(i, rho, u) + (g[i] - feq(i, rho_m, u_m));
-                self.lat.f_src[i * n + c] = f;
-                self.lat.f_dst[i * n + c] = f;
+                let m = inner[b] as usize;
+                let g: [f32; Q] = std::array::from_fn(|i| src[i * n + m]);
+                let rho_m: f32 = g.iter().sum();
+                let mut j = [0f32; 3];
+                for (i, gi) in g.iter().enumerate() {
+                    for k in 0..3 {
+                        j[k] += C[i][k] as f32 * gi;
+                    }
+                }
+                let u_m = j.map(|x| x / rho_m);
+                // the coarse velocity with the neighbour's density and non-equilibrium part
+                *out = std::array::from_fn(|i| feq(i, rho_m, u_c) + (g[i] - feq(i, rho_m, u_m)));
+            });
+        // only the source copy: the kernel reads boundary cells from it and never writes them,
+        // and this runs before every step
+        let dst = &mut self.lat.f_src;
+        for i in 0..Q {
+            let plane = &mut dst[i * n..(i + 1) * n];
+            for (f, &c) in self.bc_buf.iter().zip(cells) {
+                plane[c as usize] = f[i];
             }
         }
     }

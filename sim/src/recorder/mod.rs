@@ -11,6 +11,43 @@ pub mod rerun_rec;
 pub use csv_rec::CsvRecorder;
 pub use memory::MemoryRecorder;
 
+/// Most characters of the scene name kept in a recording id.
+pub const RECORDING_ID_NAME_CHARS: usize = 40;
+
+/// A recording id from a scene name and a hash of what else identifies the run:
+/// `voltwake-<name>-<hash>`, the name reduced to letters, digits, `_` and `-` and cut to
+/// [`RECORDING_ID_NAME_CHARS`] characters. The id is written into every chunk of a recording,
+/// so it must stay short whatever the name (a 1 MB scene name once made a 3.5 GB `.rrd`); the
+/// whole name is stored once, as the recording's name property (`RerunRecorder::new`).
+pub fn recording_id(scene_name: &str, hash: u64) -> String {
+    let name: String = scene_name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(RECORDING_ID_NAME_CHARS)
+        .collect();
+    format!("voltwake-{name}-{hash:016x}")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn recording_id_is_short_whatever_the_name() {
+        let long = "é".repeat(1_000_000);
+        let id = super::recording_id(&long, 7);
+        assert_eq!(id.len(), "voltwake--".len() + 40 + 16);
+        assert_eq!(
+            super::recording_id("Rooftop approach, rotor 1", 0xab),
+            "voltwake-Rooftop_approach__rotor_1-00000000000000ab"
+        );
+    }
+}
+
 /// A coloured triangle mesh in the local ENU display frame (x east, y north, z up, metres).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {

@@ -56,7 +56,13 @@ fn stream_err(e: impl std::fmt::Display) -> RecorderError {
 }
 
 impl RerunRecorder {
-    /// Open a stream. `recording_id` should be derived from the scene (deterministic).
+    /// Store the scene's name once, as the recording's name property (not per chunk).
+    pub fn send_recording_name(&self, name: &str) -> Result<(), RecorderError> {
+        self.rec.send_recording_name(name).map_err(stream_err)
+    }
+
+    /// Open a stream. `recording_id` should be derived from the scene (deterministic) and
+    /// short ([`super::recording_id`]): it is written into every chunk.
     pub fn new(sink: &RerunSink, recording_id: &str) -> Result<Self, RecorderError> {
         let builder = RecordingStreamBuilder::new("voltwake")
             .recording_id(recording_id.to_owned())
