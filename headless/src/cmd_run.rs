@@ -96,6 +96,23 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
     {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
+    // what an earlier run that was killed (SIGKILL, power loss) left beside the outputs
+    let outputs = [
+        match &sink {
+            Some(RerunSink::Save(p)) => Some(p.as_path()),
+            _ => None,
+        },
+        args.metrics.as_deref(),
+        args.csv.as_deref(),
+    ];
+    for p in outputs.into_iter().flatten() {
+        for f in voltwake_sim::assets::remove_stale_temps(p) {
+            eprintln!(
+                "removed {}: left by an earlier run that did not finish",
+                f.display()
+            );
+        }
+    }
     let mut rerun = match &sink {
         Some(s) => Some({
             let r = RerunRecorder::new(s, &recording_id(&loaded, &args.set))
@@ -107,7 +124,12 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
         None => None,
     };
     let mut csv = args.csv.as_ref().map(|_| CsvRecorder::new());
-    let control = RunControl::default();
+    let control = std::sync::Arc::new(RunControl::default());
+    // Ctrl-C / SIGTERM: stop the run, discard the recording (no partial file), exit non-zero
+    crate::interrupt::watch(
+        control.clone(),
+        "stopping the run; the recording is discarded",
+    );
     let report = {
         let mut multi = MultiRecorder::default();
         if let Some(r) = rerun.as_mut() {
@@ -121,8 +143,9 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
         } else {
             Some(&mut multi)
         };
-        voltwake_sim::runner::run(sim.as_mut(), extra, Some(&control))
+        voltwake_sim::runner::run(sim.as_mut(), extra, Some(&*control))
     };
+    crate::interrupt::unwatch();
     if report.outcome.is_failure() {
         // Drop the recorder without finishing: no partial .rrd under the requested name.
         drop(rerun);

@@ -62,27 +62,6 @@ pub struct SweepMergeArgs {
     pub quiet: bool,
 }
 
-/// The sweep the handler cancels (the Ctrl-C handler is installed once per process).
-static CURRENT: Mutex<Option<Arc<RunControl>>> = Mutex::new(None);
-
-fn install_ctrlc() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let _ = ctrlc::set_handler(|| {
-            let guard = CURRENT.lock().unwrap_or_else(|p| p.into_inner());
-            match guard.as_ref() {
-                Some(c) if !c.cancel.load(std::sync::atomic::Ordering::Relaxed) => {
-                    eprintln!(
-                        "\ninterrupt: finishing the runs in flight (they are kept); Ctrl-C again to exit now"
-                    );
-                    c.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-                _ => std::process::exit(130),
-            }
-        });
-    });
-}
-
 /// Build the spec from the arguments.
 pub fn spec_of(args: &SweepArgs) -> Result<SweepSpec> {
     let variables = args
@@ -130,8 +109,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         plots: !args.no_plots,
     };
     let control = Arc::new(RunControl::default());
-    install_ctrlc();
-    *CURRENT.lock().unwrap_or_else(|p| p.into_inner()) = Some(control.clone());
+    crate::interrupt::watch(
+        control.clone(),
+        "finishing the runs in flight (they are kept)",
+    );
     let pb = progress_bar(args.quiet);
     let started = Mutex::new(None::<(Instant, usize)>);
     let on_progress = |p: Progress| {
@@ -154,7 +135,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     };
     let t0 = Instant::now();
     let result = sweep::run_sweep(&spec, &opts, &control, &on_progress);
-    *CURRENT.lock().unwrap_or_else(|p| p.into_inner()) = None;
+    crate::interrupt::unwatch();
     pb.finish_and_clear();
     let result = result?;
     let wall = t0.elapsed().as_secs_f64();

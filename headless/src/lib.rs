@@ -14,5 +14,6 @@ pub mod cmd_sweep;
 pub mod cmd_synth_logs;
 pub mod cmd_validate;
 pub mod cmd_validate_model;
+pub mod interrupt;
 pub mod report_files;
 pub mod scenes;

@@ -139,6 +139,49 @@ fn tempfile_in(dir: &Path, target: &Path) -> std::io::Result<(PathBuf, std::fs::
     Err(std::io::Error::other("cannot create a temporary file"))
 }
 
+/// Remove the temporary files a dead process left beside `target`: `.NAME.partial-PID` (an
+/// unfinished recording) and `.NAME.tmpPID-N` ([`write_atomic`]), where NAME is `target`'s file
+/// name and no process PID runs any more (Linux: no `/proc/PID`; elsewhere nothing is removed).
+/// Files of running processes, this one included, are kept. Returns the files removed.
+pub fn remove_stale_temps(target: &Path) -> Vec<PathBuf> {
+    let Some(name) = target.file_name().map(|s| s.to_string_lossy().into_owned()) else {
+        return Vec::new();
+    };
+    if !Path::new("/proc/self").exists() {
+        return Vec::new();
+    }
+    let dir = target
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let partial = format!(".{name}.partial-");
+    let tmp = format!(".{name}.tmp");
+    let mut removed = Vec::new();
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let pid = if let Some(rest) = file.strip_prefix(&partial) {
+            rest.parse::<u32>().ok()
+        } else if let Some(rest) = file.strip_prefix(&tmp) {
+            rest.split_once('-')
+                .filter(|(_, n)| n.parse::<u32>().is_ok())
+                .and_then(|(p, _)| p.parse::<u32>().ok())
+        } else {
+            None
+        };
+        let Some(pid) = pid else { continue };
+        let alive = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+        let regular = e.file_type().is_ok_and(|t| t.is_file());
+        if !alive && regular && std::fs::remove_file(e.path()).is_ok() {
+            removed.push(e.path());
+        }
+    }
+    removed.sort();
+    removed
+}
+
 /// Resolve a path written in a file relative to that file's folder.
 pub fn resolve_relative(base_file: &Path, rel: &Path) -> PathBuf {
     if rel.is_absolute() {
@@ -151,6 +194,38 @@ pub fn resolve_relative(base_file: &Path, rel: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 14: temporaries of dead processes beside an output are removed, those of live
+    /// processes (this one) and unrelated files are kept.
+    #[test]
+    fn stale_temporaries_of_dead_processes_are_removed() {
+        if !Path::new("/proc/self").exists() {
+            return; // not Linux: nothing is removed by design
+        }
+        let d = tempfile::tempdir().unwrap();
+        let target = d.path().join("out.rrd");
+        let dead = u32::MAX; // never a running process
+        let me = std::process::id();
+        let names = [
+            format!(".out.rrd.partial-{dead}"),
+            format!(".out.rrd.tmp{dead}-3"),
+            format!(".out.rrd.partial-{me}"),
+            format!(".other.rrd.partial-{dead}"),
+            ".out.rrd.partial-notapid".to_owned(),
+        ];
+        for n in &names {
+            std::fs::write(d.path().join(n), b"x").unwrap();
+        }
+        let removed = remove_stale_temps(&target);
+        let removed: Vec<String> = removed
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(removed, vec![names[0].clone(), names[1].clone()]);
+        for n in &names[2..] {
+            assert!(d.path().join(n).exists(), "{n}");
+        }
+    }
     /// Issue 14: an output path that exists and is not a regular file is refused and left as it
     /// was (here a directory and a symbolic link; devices and FIFOs take the same branch).
     #[test]
