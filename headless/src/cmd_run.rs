@@ -155,7 +155,13 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
         bail!("{}: {}", scene_path.display(), report.outcome.describe());
     }
     if let Some(r) = rerun.as_mut() {
-        r.finish().context("cannot finish the Rerun recording")?;
+        r.finish().with_context(|| match &sink {
+            Some(RerunSink::Connect(u)) => format!(
+                "cannot finish the Rerun recording streamed to {}",
+                u.as_deref().unwrap_or("rerun+http://127.0.0.1:9876/proxy")
+            ),
+            _ => "cannot finish the Rerun recording".to_owned(),
+        })?;
     }
     if let (Some(c), Some(p)) = (&csv, &args.csv) {
         c.write_to(p)?;

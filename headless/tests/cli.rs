@@ -260,3 +260,29 @@ duration_s = 2400.0
         "{t_end}"
     );
 }
+
+/// Issue 14: streaming to an address where no viewer listens ends with an error naming the
+/// address within the live flush timeout (5 s), instead of hanging.
+#[test]
+fn connect_to_a_closed_port_fails_within_seconds() {
+    // a port that was free a moment ago and is closed now
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    let t0 = std::time::Instant::now();
+    let o = voltwake(
+        &["run", "scenes/kvny_ktoa.toml", "-q", "--connect", &url],
+        &repo(),
+    );
+    let secs = t0.elapsed().as_secs_f64();
+    let t = text(&o);
+    assert!(!o.status.success(), "{t}");
+    assert!(
+        t.contains(&url) && t.contains("did not take the recording"),
+        "{t}"
+    );
+    assert!(secs < 30.0, "took {secs} s");
+}

@@ -293,7 +293,21 @@ impl Recorder for RerunRecorder {
         };
         // Close the file sink by replacing the stream with a disabled one.
         let rec = std::mem::replace(&mut self.rec, RecordingStream::disabled());
-        drop(rec);
+        if self.save.is_some() {
+            drop(rec);
+        } else {
+            // A live stream whose viewer is gone (or never answered) blocks in its drop while
+            // the gRPC client retries: drop it on a thread of its own and do not wait for it.
+            std::thread::spawn(move || drop(rec));
+        }
+        if self.save.is_none()
+            && let Err(rerun::sink::SinkFlushError::Timeout) = &flushed
+        {
+            return Err(RecorderError::Stream(format!(
+                "the viewer did not take the recording within {LIVE_FLUSH_TIMEOUT_S} s (is it \
+                 running and listening at that address?)"
+            )));
+        }
         if let Some(e) = self
             .error
             .take()
