@@ -191,3 +191,18 @@ fn shipped_scenes_parse() {
     }
     assert!(n >= 5);
 }
+
+/// Issue 14: a start altitude no segment could reach (1e9 ft) is refused by `validate`, as the
+/// segments' target altitudes are, instead of passing and failing to trim in `run`.
+#[test]
+fn start_altitude_beyond_the_ceiling_is_refused() {
+    let seg = "[[route.segments]]\ntype = \"cruise\"\nairspeed_kias = 90.0\nduration_s = 10.0\n";
+    let text = crate::scenario::fixtures::route_scene_toml("t", Path::new("a.toml"), 1e9, seg);
+    let msg = parse(&text).unwrap_err().to_string();
+    assert!(
+        msg.contains("`route.start.alt_ft`") && msg.contains("outside -1000…60000"),
+        "{msg}"
+    );
+    let ok = crate::scenario::fixtures::route_scene_toml("t", Path::new("a.toml"), 2000.0, seg);
+    assert!(parse(&ok).is_ok());
+}

@@ -631,6 +631,13 @@ pub(crate) fn validate(loaded: &super::LoadedScene) -> Result<(), super::SceneEr
                 ),
             );
         }
+        // the same ceiling as the segments' target altitudes: above it nothing can trim
+        if let Some(a) = route.start.alt_ft {
+            in_range("route.start.alt_ft", a, -1000.0, 60_000.0)?;
+        }
+        if let Some(h) = route.start.heading_deg {
+            in_range("route.start.heading_deg", h, -360.0, 360.0)?;
+        }
         if route.segments.is_empty() {
             return bad(
                 "route.segments",
