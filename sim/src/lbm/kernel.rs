@@ -20,7 +20,7 @@
 
 use super::LbmError;
 use super::collide::{Consts, collide};
-use super::lattice::{C, Lattice, OPP, Q, W, feq, flag};
+use super::lattice::{C, Lattice, OPP, Q, W, feq, flag, moments_of};
 use super::links::{Link, Links, kind};
 use rayon::prelude::*;
 
@@ -412,14 +412,7 @@ impl Lattice {
         let n = self.cells();
         for &(o, up) in &self.links.outflow {
             let g: [f32; Q] = std::array::from_fn(|i| self.f_dst[i * n + up]);
-            let rho: f32 = g.iter().sum();
-            let mut u = [0f32; 3];
-            for (i, gi) in g.iter().enumerate() {
-                for a in 0..3 {
-                    u[a] += C[i][a] as f32 * gi;
-                }
-            }
-            let u = u.map(|v| v / rho);
+            let (rho, u) = moments_of(&g);
             for (i, gi) in g.iter().enumerate() {
                 self.f_dst[i * n + o] = feq(i, 1.0, u) + (gi - feq(i, rho, u));
             }

@@ -96,6 +96,20 @@ pub fn feq(i: usize, rho: f32, u: [f32; 3]) -> f32 {
     W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * u2)
 }
 
+/// Density and velocity of one cell's populations.
+#[inline]
+pub fn moments_of(g: &[f32; Q]) -> (f32, [f32; 3]) {
+    let mut rho = 0f32;
+    let mut j = [0f32; 3];
+    for (i, &v) in g.iter().enumerate() {
+        rho += v;
+        for a in 0..3 {
+            j[a] += C[i][a] as f32 * v;
+        }
+    }
+    (rho, j.map(|x| x / rho))
+}
+
 /// The populations and flags of a box of cells.
 #[derive(Debug)]
 pub struct Lattice {
@@ -224,16 +238,7 @@ impl Lattice {
     /// Density and velocity of a cell from its current (post-collision) populations.
     pub fn moments(&self, idx: usize) -> (f32, [f32; 3]) {
         let n = self.cells();
-        let mut rho = 0f32;
-        let mut j = [0f32; 3];
-        for i in 0..Q {
-            let v = self.f_src[i * n + idx];
-            rho += v;
-            for a in 0..3 {
-                j[a] += C[i][a] as f32 * v;
-            }
-        }
-        (rho, j.map(|x| x / rho))
+        moments_of(&std::array::from_fn(|i| self.f_src[i * n + idx]))
     }
 
     /// Total mass of the fluid cells.

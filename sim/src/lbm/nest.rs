@@ -355,6 +355,8 @@ pub(crate) fn plan_nest(
     let nodes: u64 = tables.iter().map(NestTablePlan::nodes).sum();
     let memory_bytes = Lattice::bytes_for(cells as usize)
         + cells * 16
+        // every fine cell's coarse stencil, held until the first coarse field starts the flow
+        + cells * std::mem::size_of::<Option<CoarseStencil>>() as u64
         + boundary * (8 * 4 + 8 * 4 + 8 + 19 * 4)
         + nodes * (6 * 8 + 8 * 4 + 8 * 4)
         + cfg.frames as u64 * nodes * 12;
@@ -581,7 +583,7 @@ impl FineLevel {
     /// reference's; plain coarse equilibria on the faces gave the same means as this within the
     /// sampling noise.
     fn apply_boundary(&mut self, w: f32) {
-        use super::lattice::{C, Q, feq};
+        use super::lattice::{Q, feq, moments_of};
         use rayon::prelude::*;
         let n = self.lat.cells();
         let src = &self.lat.f_src;
@@ -602,14 +604,7 @@ impl FineLevel {
                 }
                 let m = inner[b] as usize;
                 let g: [f32; Q] = std::array::from_fn(|i| src[i * n + m]);
-                let rho_m: f32 = g.iter().sum();
-                let mut j = [0f32; 3];
-                for (i, gi) in g.iter().enumerate() {
-                    for k in 0..3 {
-                        j[k] += C[i][k] as f32 * gi;
-                    }
-                }
-                let u_m = j.map(|x| x / rho_m);
+                let (rho_m, u_m) = moments_of(&g);
                 // the coarse velocity with the neighbour's density and non-equilibrium part
                 *out = std::array::from_fn(|i| feq(i, rho_m, u_c) + (g[i] - feq(i, rho_m, u_m)));
             });
