@@ -72,7 +72,14 @@ fn four_scenes_complete_with_consistent_phases() {
         }
         let ft = m["flight_time_s"].as_f64().unwrap();
         assert!((dur - ft).abs() < 1e-6, "{alt}: {dur} vs {ft}");
-        assert!((e - m["energy_used_kwh"].as_f64().unwrap()).abs() < 1e-9);
+        assert!((e - m["electric_energy_kwh"].as_f64().unwrap()).abs() < 1e-9);
+        // the battery delivers the vehicle's energy scaled by the pack normalisation
+        let scale = m["power_scale"].as_f64().unwrap();
+        let battery = m["energy_used_kwh"].as_f64().unwrap();
+        assert!(
+            (battery - e * scale).abs() < 1e-6 * battery,
+            "{alt}: {battery} vs {e} × {scale}"
+        );
         let t_vert = 2.0 * (15.0 / (0.2 * G0_MPS2)).sqrt();
         let (d_to, _, _) = phase(m, "vertical_takeoff");
         let (d_ld, _, _) = phase(m, "vertical_landing");
@@ -340,8 +347,8 @@ fn other_battery_models_headwind_and_determinism() {
         "{:?}",
         rs.outcome
     );
-    let e0 = r0.metrics["energy_used_kwh"].as_f64().unwrap();
-    let es = rs.metrics["energy_used_kwh"].as_f64().unwrap();
+    let e0 = r0.metrics["electric_energy_kwh"].as_f64().unwrap();
+    let es = rs.metrics["electric_energy_kwh"].as_f64().unwrap();
     assert!(
         (e0 - es).abs() < 1e-9 * e0,
         "the vehicle's energy does not depend on the pack model"
@@ -354,7 +361,7 @@ fn other_battery_models_headwind_and_determinism() {
         "{:?}",
         rc.outcome
     );
-    assert!((rc.metrics["energy_used_kwh"].as_f64().unwrap() - e0).abs() < 1e-9 * e0);
+    assert!((rc.metrics["electric_energy_kwh"].as_f64().unwrap() - e0).abs() < 1e-9 * e0);
     println!(
         "final SOC: electrochem {:.3}, shepherd {:.3}, ecm {:.3}",
         r0.metrics["final_soc"].as_f64().unwrap(),
@@ -374,7 +381,7 @@ fn other_battery_models_headwind_and_determinism() {
     let tw = rw.metrics["flight_time_s"].as_f64().unwrap();
     let t0 = r0.metrics["flight_time_s"].as_f64().unwrap();
     assert!(tw > t0 * 1.1, "{tw} vs {t0}");
-    assert!(rw.metrics["energy_used_kwh"].as_f64().unwrap() > e0 * 1.05);
+    assert!(rw.metrics["electric_energy_kwh"].as_f64().unwrap() > e0 * 1.05);
 }
 
 /// This thread's CPU time (user + system) on Linux, s; `None` elsewhere. Used so the benchmark

@@ -230,13 +230,19 @@ mod design {
         elements: Vec<ElementPower>,
         failed: Option<String>,
         t_s: f64,
+        /// The common metrics (distance, battery energy, path), per step.
+        log: crate::metrics::FlightLog,
+        terrain: crate::vehicle::terrain_view::TerrainView,
     }
 
     impl DesignMissionSim {
         /// With the scene's terrain (`terrain.sources`; flat at 0 m MSL without any).
         pub fn build(loaded: &LoadedScene) -> Result<Self, LiftCruiseError> {
             let env = crate::vehicle::lift_cruise::scene_environment(loaded)?;
-            Self::build_with_ground(loaded, env.ground)
+            let mut sim = Self::build_with_ground(loaded, env.ground)?;
+            sim.terrain = crate::vehicle::terrain_view::TerrainView::for_scene(loaded)
+                .map_err(LiftCruiseError::Model)?;
+            Ok(sim)
         }
 
         /// With an explicit terrain (the real DEM in the scenes; a synthetic one in tests).
@@ -308,6 +314,7 @@ mod design {
                     source,
                 })?;
             let alt0 = legs[0].from_ground_m;
+            let start = [legs[0].from_en[0], legs[0].from_en[1], alt0];
             Ok(Self {
                 af,
                 mass_kg,
@@ -326,6 +333,9 @@ mod design {
                 elements,
                 failed: None,
                 t_s: 0.0,
+                // a quasi-steady calculation: no temperatures
+                log: crate::metrics::FlightLog::new(start, Vec::new(), &[]),
+                terrain: crate::vehicle::terrain_view::TerrainView::none(),
             })
         }
 
@@ -345,7 +355,19 @@ mod design {
         }
 
         /// Advance the quasi-steady state by `dt`.
+        /// Position along the present leg, local ENU, m.
+        fn pos_enu_m(&self) -> [f64; 3] {
+            let l = &self.legs[self.leg];
+            let f = (self.along_m / l.distance_m.max(1.0)).clamp(0.0, 1.0);
+            [
+                l.from_en[0] + f * (l.to_en[0] - l.from_en[0]),
+                l.from_en[1] + f * (l.to_en[1] - l.from_en[1]),
+                self.alt_msl_m,
+            ]
+        }
+
         fn advance(&mut self, dt: f64) -> Result<bool, String> {
+            let before = self.pos_enu_m();
             let m = self.mission.clone();
             let v80 = kt_to_mps(80.0);
             let vc = kt_to_mps(m.cruise_speed_kt);
@@ -453,6 +475,15 @@ mod design {
             self.energy_j += self.power_w * dt;
             self.legs[self.leg].energy_j += self.power_w * dt;
             self.legs[self.leg].duration_s += dt;
+            let pos = self.pos_enu_m();
+            self.log.step(&crate::metrics::StepSample {
+                t_end_s: self.t_s,
+                dt_s: dt,
+                ground_step_m: (pos[0] - before[0]).hypot(pos[1] - before[1]),
+                pos_enu_m: pos,
+                battery_power_w: self.power_w,
+                temps_c: &[],
+            });
             self.phase_t += dt;
             if next {
                 self.phase_t = 0.0;
@@ -558,14 +589,19 @@ mod design {
             let need_total = (self.energy_j + reserve) / mi.pack_usable_fraction;
             let need_leg = (max_leg + reserve) / mi.pack_usable_fraction;
             let ref_energy = mi.reference_pack_mass_kg * mi.pack_specific_energy_wh_per_kg * 3600.0;
-            let mut m = serde_json::Map::new();
+            let final_soc = 1.0 - self.energy_j / ref_energy.max(1.0);
+            let (common, _) = self.log.common(
+                &self.terrain,
+                self.t_s,
+                final_soc,
+                (ref_energy - self.energy_j).max(0.0) / 3.6e6,
+            );
+            let mut m = common.into_map();
             m.insert(
                 "elements".into(),
                 serde_json::to_value(&self.elements).unwrap_or_default(),
             );
             m.insert("legs".into(), json!(legs));
-            m.insert("flight_time_s".into(), json!(self.t_s));
-            m.insert("energy_used_kwh".into(), json!(self.energy_j / 3.6e6));
             m.insert("reserve_energy_kwh".into(), json!(reserve / 3.6e6));
             m.insert("required_pack_energy_kwh".into(), json!(need_total / 3.6e6));
             m.insert(
@@ -596,11 +632,8 @@ mod design {
                 "reference_pack_covers_each_leg".into(),
                 json!(ref_energy >= need_leg),
             );
-            // state of charge the reference pack would end the mission at (negative: it cannot)
-            m.insert(
-                "final_soc".into(),
-                json!(1.0 - self.energy_j / ref_energy.max(1.0)),
-            );
+            // `final_soc`: the state of charge the reference pack would end the mission at
+            // (negative: it cannot)
             if let Some(e) = &self.failed {
                 m.insert("error".into(), json!(e));
             }

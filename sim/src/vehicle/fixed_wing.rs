@@ -20,7 +20,7 @@ use crate::atmosphere::{AirState, Atmosphere, cas_from_tas, tas_from_cas};
 use crate::control::fixed_wing_autopilot::{AutopilotTarget, FixedWingAutopilot, LongitudinalMode};
 use crate::frames::{LocalFrame, wrap_360};
 use crate::integrate::{Integrator, step_rigid_body};
-use crate::metrics::{CommonMetrics, LimitExceedance, exceedances, integrate};
+use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::mission::route::{EndCondition, LegProgress, Position, Profile, RoutePlan, Steer, Turn};
 use crate::powertrain::electric_chain::{
     ChainInit, ChainOutput, ElectricChain, ElectricChainParams, PowerSettingKind, SupplyStatus,
@@ -38,7 +38,6 @@ use crate::units::{G0_MPS2, mps_to_kt};
 use crate::wind::{SteadyWind, wind_triangle};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Deserialize;
-use std::collections::BTreeMap;
 
 /// What the fixed-wing vehicle needs from its powertrain (implemented by
 /// [`crate::powertrain::electric_chain::ElectricChain`]).
@@ -133,6 +132,9 @@ const POWER_LIMITED_END_S: f64 = 10.0;
 /// towards [`POWER_LIMITED_END_S`].
 const POWER_LIMITED_CAS_DEFICIT_MPS: f64 = 2.5;
 
+/// The components whose temperatures the fixed-wing chain models (keys of `max_temp_c`).
+const TEMP_COMPONENTS: [&str; 3] = ["battery", "motor", "inverter"];
+
 pub struct FixedWingSim {
     name: String,
     frame: LocalFrame,
@@ -157,10 +159,8 @@ pub struct FixedWingSim {
     output_every: u64,
     max_time_s: f64,
     t_s: f64,
-    distance_m: f64,
-    /// Energy delivered at the battery terminals so far, J.
-    battery_energy_j: f64,
-    initial_soc: f64,
+    /// The common metrics, accumulated at every step.
+    log: FlightLog,
     buildings: Vec<BoxShape>,
     leg_trims: Vec<Option<TrimPoint>>,
 }
@@ -350,14 +350,21 @@ impl FixedWingSim {
             output_every,
             max_time_s,
             t_s: 0.0,
-            distance_m: 0.0,
-            battery_energy_j: 0.0,
-            initial_soc,
+            log: FlightLog::new([0.0; 3], Vec::new(), &[]),
             buildings,
         };
         sim.leg_trims[0] = Some(tp);
         // A first powertrain evaluation so that t = 0 is recorded with real values.
         sim.sample = sim.powertrain.step(sim.controls.throttle, tas, &air, 0.0);
+        let limits = sim.powertrain.limits();
+        let channels = TEMP_COMPONENTS
+            .iter()
+            .map(|c| {
+                let limit = limits.iter().find(|(n, _)| n == c).map(|(_, l)| *l);
+                TempChannel::new(*c, limit)
+            })
+            .collect();
+        sim.log = FlightLog::new(sim.pos_enu_m(), channels, &sim.temps_c());
         Ok(sim)
     }
 
@@ -513,10 +520,6 @@ impl FixedWingSim {
         }
     }
 
-    fn limits(&self) -> Vec<(String, f64)> {
-        self.powertrain.limits()
-    }
-
     /// How far the route still went when the energy ran out, and the energy that would have
     /// taken at the consumption of the flight so far (battery energy per ground distance): the
     /// ", N km short of FIX, ≈ E kWh more needed" part of an energy-exhausted outcome.
@@ -530,10 +533,11 @@ impl FixedWingSim {
         let (_, d_m) =
             self.plan
                 .bearing_distance_to(dest, self.state.pos_ned_m.y, self.state.pos_ned_m.x);
-        if self.distance_m < 1000.0 {
+        let distance_m = self.log.distance_m();
+        if distance_m < 1000.0 {
             return String::new();
         }
-        let per_km = self.battery_energy_j / 3.6e6 / (self.distance_m / 1000.0);
+        let per_km = self.log.battery_energy_j() / 3.6e6 / (distance_m / 1000.0);
         format!(
             ", {:.1} km short of {} (≈ {:.1} kWh more at the {:.3} kWh/km flown so far)",
             d_m / 1000.0,
@@ -589,7 +593,6 @@ impl Simulation for FixedWingSim {
         // 4. powertrain
         let tas = self.state.tas_mps();
         self.sample = self.powertrain.step(c.throttle, tas, &air, dt);
-        self.battery_energy_j += self.sample.battery_power_w * dt;
         // Power-limited and no longer holding the segment's airspeed: the battery cannot fly it.
         // (Limited at full power while the airspeed holds, e.g. a cold or aged pack at take-off,
         // only flies a shallower climb.)
@@ -622,9 +625,17 @@ impl Simulation for FixedWingSim {
             });
         }
         let ground_step = (self.state.pos_ned_m - before).xy().norm();
-        self.distance_m += ground_step;
         self.progress.advance(ground_step, self.state.euler_rad.z);
         let t_end = self.t_s + dt;
+        let temps_c = self.temps_c();
+        self.log.step(&StepSample {
+            t_end_s: t_end,
+            dt_s: dt,
+            ground_step_m: ground_step,
+            pos_enu_m: self.pos_enu_m(),
+            battery_power_w: self.sample.battery_power_w,
+            temps_c: &temps_c,
+        });
         // 6. checks
         if !self.state.is_finite()
             || self.state.tas_mps() > 300.0
@@ -792,51 +803,16 @@ impl Simulation for FixedWingSim {
 
     fn metrics(
         &self,
-        series: &MemoryRecorder,
+        _series: &MemoryRecorder,
         outcome: &Outcome,
     ) -> serde_json::Map<String, serde_json::Value> {
-        let get = |p: &str| series.get(p);
-        let final_soc = get("battery/soc")
-            .and_then(|s| s.last())
-            .unwrap_or(self.initial_soc);
-        let energy_used_kwh = get("battery/power_kw")
-            .map(|s| integrate(s) / 3600.0)
-            .unwrap_or(0.0);
-        let final_avail = get("battery/available_energy_kwh")
-            .and_then(|s| s.last())
-            .unwrap_or(0.0);
-        let mut max_temp_c = BTreeMap::new();
-        let mut limit_exceedances: Vec<LimitExceedance> = Vec::new();
-        for (component, limit) in self.limits() {
-            let path = format!("thermal/{component}_temp_c");
-            if let Some(s) = get(&path) {
-                max_temp_c.insert(component.clone(), s.max().unwrap_or(f64::NAN));
-                limit_exceedances.extend(exceedances(s, limit, &component));
-            }
-        }
-        limit_exceedances.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
-        let clearance = self.terrain.clearance(&self.path_from(series));
-        let common = CommonMetrics {
-            flight_time_s: outcome.t_s(),
-            distance_m: self.distance_m,
-            final_soc,
-            final_available_energy_kwh: final_avail,
-            energy_used_kwh,
-            min_agl_m: clearance.min_agl_m,
-            terrain_coverage: clearance.coverage,
-            min_agl_resolution: clearance.min_agl_resolution.clone(),
-            min_agl_warning: clearance.min_agl_warning.clone(),
-            terrain_coverage_by_resolution: clearance.by_resolution.clone(),
-            terrain_unchecked_fraction: (1.0 - clearance.coverage).clamp(0.0, 1.0),
-            max_temp_c,
-            limit_exceedances,
-        };
+        let final_avail = self
+            .powertrain
+            .available_energy_kwh(self.sample.battery_power_w.max(1.0));
+        let (common, _) =
+            self.log
+                .common(&self.terrain, outcome.t_s(), self.sample.soc, final_avail);
         let mut m = common.into_map();
-        m.insert(
-            "terrain_checked_length_m".into(),
-            clearance.checked_length_m.into(),
-        );
-        m.insert("terrain_note".into(), clearance.note.into());
         let segs: Vec<serde_json::Value> = self
             .plan
             .legs
@@ -983,21 +959,16 @@ pub fn build_with(
 }
 
 impl FixedWingSim {
-    /// The flown path (ENU) from the recorded series.
-    fn path_from(&self, series: &MemoryRecorder) -> Vec<[f64; 3]> {
-        let (Some(e), Some(n), Some(h)) = (
-            series.get("flight/east_m"),
-            series.get("flight/north_m"),
-            series.get("flight/alt_msl_m"),
-        ) else {
-            return Vec::new();
-        };
-        e.values
-            .iter()
-            .zip(&n.values)
-            .zip(&h.values)
-            .map(|((e, n), h)| [*e, *n, *h])
-            .collect()
+    /// Position, local ENU, m.
+    fn pos_enu_m(&self) -> [f64; 3] {
+        let p = &self.state.pos_ned_m;
+        [p.y, p.x, self.state.alt_msl_m()]
+    }
+
+    /// Temperatures of [`TEMP_COMPONENTS`], °C.
+    fn temps_c(&self) -> [f64; 3] {
+        let s = &self.sample;
+        [s.battery_temp_c, s.motor_temp_c, s.inverter_temp_c]
     }
 }
 

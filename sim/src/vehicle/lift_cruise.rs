@@ -95,6 +95,8 @@ pub struct LiftCruiseSim {
     pub wind: Box<dyn WindField>,
     pub atmosphere: Atmosphere,
     pub buildings: Vec<BuildingBox>,
+    /// The scene's terrain for the clearance metrics (none: the metrics say nothing was checked).
+    terrain: crate::vehicle::terrain_view::TerrainView,
     dt_s: f64,
     duration_s: f64,
     max_time_s: f64,
@@ -369,6 +371,8 @@ pub fn build_with(
         wind: env.wind,
         atmosphere,
         buildings,
+        terrain: crate::vehicle::terrain_view::TerrainView::for_scene(loaded)
+            .map_err(LiftCruiseError::Model)?,
         dt_s,
         duration_s: duration,
         max_time_s: scene.sim.max_time_s.unwrap_or(duration).min(duration),
@@ -569,7 +573,14 @@ impl Simulation for LiftCruiseSim {
         let mut top = serde_json::Map::new();
         for (k, c) in self.crafts.iter().enumerate() {
             let o = c.ended.clone().unwrap_or_else(|| outcome.clone());
-            let m = c.track.to_json(&o);
+            let mut m = c.track.to_json(&o);
+            let (common, _) = c.log.common(
+                &self.terrain,
+                c.track.flight_time_s,
+                c.pack.soc(),
+                c.pack.available_energy_kwh(),
+            );
+            m.extend(common.into_map());
             if k == 0 {
                 top = m.clone();
                 top.insert("strategy".into(), serde_json::json!(c.strategy.name()));

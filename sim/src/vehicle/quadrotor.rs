@@ -23,6 +23,7 @@ use super::terrain_view::TerrainView;
 use crate::airframe::multirotor::{MultirotorAero, PowerBreakdown};
 use crate::atmosphere::Atmosphere;
 use crate::frames::LocalFrame;
+use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::mission::quadrotor_trip::{
     EARTH_RADIUS_M, Phase, PhaseAirspeeds, TripGuidance, TripPlan, Vertiport,
 };
@@ -187,16 +188,14 @@ pub struct QuadrotorSim {
     out: TickOut,
     phase_totals: [PhaseTotals; 6],
     flight_time_s: f64,
-    distance_flown_m: f64,
-    battery_energy_j: f64,
+    /// The common metrics (distance, battery energy, temperatures, path for the terrain
+    /// check), accumulated at every tick.
+    log: FlightLog,
     max_electric_w: f64,
     min_voltage_v: f64,
-    max_battery_temp_c: f64,
     /// (time, phase) of every phase entry.
     phase_log: Vec<(f64, Phase)>,
     events_emitted: Cell<usize>,
-    /// Flown path in the display frame (every tick), for the terrain clearance.
-    pub path_enu_m: Vec<[f64; 3]>,
     /// (t_s, vehicle electrical power W) at every tick: the input of the pack-normalisation
     /// study ([`crate::mission::quadrotor_trip::study`]).
     pub power_history: Vec<(f64, f64)>,
@@ -354,6 +353,13 @@ pub fn build_quadrotor(loaded: &LoadedScene) -> Result<QuadrotorSim, BuildError>
     };
     let v0 = battery.model().open_circuit_voltage_v();
     let drive_efficiency = asset.drive.efficiency;
+    let frame = LocalFrame::new(scene.origin.lat_deg, scene.origin.lon_deg);
+    let start = frame.enu_from_geodetic(&crate::frames::Geodetic::new(
+        state.lat_rad.to_degrees(),
+        state.lon_rad.to_degrees(),
+        state.alt_msl_m,
+    ));
+    let start_enu_m = [start.x, start.y, start.z];
     Ok(QuadrotorSim {
         name: scene.name.clone(),
         aero,
@@ -361,7 +367,7 @@ pub fn build_quadrotor(loaded: &LoadedScene) -> Result<QuadrotorSim, BuildError>
         drive_efficiency,
         air,
         terrain,
-        frame: LocalFrame::new(scene.origin.lat_deg, scene.origin.lon_deg),
+        frame,
         guidance: TripGuidance::new(plan),
         state,
         battery,
@@ -375,15 +381,16 @@ pub fn build_quadrotor(loaded: &LoadedScene) -> Result<QuadrotorSim, BuildError>
         out: TickOut::default(),
         phase_totals: [PhaseTotals::default(); 6],
         flight_time_s: 0.0,
-        distance_flown_m: 0.0,
-        battery_energy_j: 0.0,
+        log: FlightLog::new(
+            start_enu_m,
+            vec![TempChannel::new("battery", None)],
+            &[temp0_c],
+        ),
         max_electric_w: 0.0,
         min_voltage_v: v0,
-        max_battery_temp_c: temp0_c,
         phase_log: vec![(0.0, Phase::VerticalTakeoff)],
         events_emitted: Cell::new(0),
         power_history: Vec::new(),
-        path_enu_m: Vec::new(),
         asset,
     })
 }
@@ -523,20 +530,22 @@ impl Simulation for QuadrotorSim {
             x.vel_enu_mps[0].hypot(x.vel_enu_mps[1]),
             next.vel_enu_mps[0].hypot(next.vel_enu_mps[1]),
         );
-        self.distance_flown_m += 0.5 * (vh0 + vh1) * dt * EARTH_RADIUS_M
+        let ground_step_m = 0.5 * (vh0 + vh1) * dt * EARTH_RADIUS_M
             / (EARTH_RADIUS_M + 0.5 * (x.alt_msl_m + next.alt_msl_m));
-        self.battery_energy_j += battery_w * dt;
         self.max_electric_w = self.max_electric_w.max(electric_w);
         let v_now = self.battery.voltage_v(current_a);
         self.min_voltage_v = self.min_voltage_v.min(v_now);
-        self.max_battery_temp_c = self.max_battery_temp_c.max(self.battery.model().temp_c());
         self.power_history.push((t, electric_w));
         self.state = next;
         let p_enu = self.enu_m(&next);
-        if self.path_enu_m.is_empty() {
-            self.path_enu_m.push(self.enu_m(&x));
-        }
-        self.path_enu_m.push(p_enu);
+        self.log.step(&StepSample {
+            t_end_s: t + dt,
+            dt_s: dt,
+            ground_step_m,
+            pos_enu_m: p_enu,
+            battery_power_w: battery_w,
+            temps_c: &[self.battery.model().temp_c()],
+        });
         if !matches!(phase, Phase::VerticalTakeoff | Phase::VerticalLanding)
             && let Some(h) = self.terrain.height_msl_m(p_enu[0], p_enu[1])
             && next.alt_msl_m < h

@@ -5,6 +5,7 @@ use super::BuildError;
 use super::asset::{BatterySpec, HybridAircraftAsset, invalid};
 use super::flight::{Airframe, Condition, FlightPower, required_power, wind_triangle};
 use crate::atmosphere::Atmosphere;
+use crate::metrics::{FlightLog, StepSample};
 use crate::powertrain::battery::BatteryModel;
 use crate::powertrain::engine::FuelKind;
 use crate::powertrain::hybrid::{
@@ -172,6 +173,9 @@ struct Last {
 /// A hybrid mission, ready to run.
 pub struct HybridSim {
     name: String,
+    /// The common metrics (distance, battery energy, path for the terrain check), per tick.
+    log: FlightLog,
+    terrain: crate::vehicle::terrain_view::TerrainView,
     segs: Vec<Seg>,
     stats: Vec<SegStats>,
     idx: usize,
@@ -202,7 +206,6 @@ pub struct HybridSim {
     soc0: f64,
     last_bus_v: f64,
     ledger: EnergyLedger,
-    distance_m: f64,
     engine_s: f64,
     dt_s: f64,
     max_time_s: f64,
@@ -437,8 +440,15 @@ impl HybridSim {
         if scene.terrain.sources.is_empty() {
             notes.push("no terrain for this scene: terrain clearance not evaluated".to_string());
         }
+        let frame = crate::frames::LocalFrame::new(scene.origin.lat_deg, scene.origin.lon_deg);
+        let (e0, n0) = frame.en_from_latlon(lat, lon);
+        let terrain = crate::vehicle::terrain_view::TerrainView::for_scene(loaded)
+            .map_err(BuildError::Other)?;
         Ok(Self {
             name: scene.name.clone(),
+            // no thermal model: no temperatures
+            log: FlightLog::new([e0, n0, alt_m], Vec::new(), &[]),
+            terrain,
             stats: segs
                 .iter()
                 .zip(&names)
@@ -462,7 +472,7 @@ impl HybridSim {
             fuel0_kg: fuel_kg,
             reserve_fuel_kg: mission.reserve_fuel_kg,
             fuel: fuel_kind,
-            frame: crate::frames::LocalFrame::new(scene.origin.lat_deg, scene.origin.lon_deg),
+            frame,
             atmosphere,
             airframe: Airframe {
                 wing_area_m2: asset.airframe.wing_area_m2,
@@ -482,7 +492,6 @@ impl HybridSim {
             soc0,
             last_bus_v,
             ledger: EnergyLedger::default(),
-            distance_m: 0.0,
             engine_s: 0.0,
             dt_s,
             max_time_s: scene.sim.max_time_s.unwrap_or(12.0 * 3600.0),
@@ -508,7 +517,7 @@ impl HybridSim {
         self.battery.as_ref().map_or(0.0, |b| b.soc())
     }
     pub fn distance_m(&self) -> f64 {
-        self.distance_m
+        self.log.distance_m()
     }
     pub fn mass_kg(&self) -> f64 {
         self.mass_kg
@@ -831,11 +840,19 @@ impl HybridSim {
             self.lat = la;
             self.lon = lo;
         }
-        self.distance_m += step_m;
         self.dist_seg_m += step_m;
         self.t_seg_s += dt;
         self.t_s += dt;
         self.prev_tas = tas;
+        let (e, n) = self.frame.en_from_latlon(self.lat, self.lon);
+        self.log.step(&StepSample {
+            t_end_s: self.t_s,
+            dt_s: dt,
+            ground_step_m: step_m,
+            pos_enu_m: [e, n, self.alt_m],
+            battery_power_w: term_w,
+            temps_c: &[],
+        });
         let st = &mut self.stats[self.idx];
         st.duration_s += dt;
         st.distance_m += step_m;
@@ -865,13 +882,17 @@ impl HybridSim {
         let props = self.fuel.properties();
         let l = &self.ledger;
         let fuel_burnt = self.fuel0_kg - self.fuel_kg;
-        let mut m = Map::new();
-        m.insert("flight_time_s".into(), json!(self.t_s));
-        m.insert("distance_m".into(), json!(self.distance_m));
-        m.insert("final_soc".into(), json!(self.soc()));
+        let remaining_kwh = self.battery.as_ref().map_or(0.0, |b| {
+            (b.soc() - self.min_soc).max(0.0) * b.capacity_ah() * b.open_circuit_voltage_v() / 1e3
+        });
+        let (common, _) = self
+            .log
+            .common(&self.terrain, self.t_s, self.soc(), remaining_kwh);
+        let mut m = common.into_map();
         m.insert("initial_soc".into(), json!(self.soc0));
+        m.insert("fuel_energy_kwh".into(), json!(l.fuel_j / 3.6e6));
         m.insert(
-            "energy_used_kwh".into(),
+            "total_energy_used_kwh".into(),
             json!((l.fuel_j + l.battery_chem_j) / 3.6e6),
         );
         m.insert("fuel_burnt_kg".into(), json!(fuel_burnt));
@@ -893,9 +914,6 @@ impl HybridSim {
             "battery_charged_kwh".into(),
             json!(l.battery_charged_j / 3.6e6),
         );
-        let remaining_kwh = self.battery.as_ref().map_or(0.0, |b| {
-            (b.soc() - self.min_soc).max(0.0) * b.capacity_ah() * b.open_circuit_voltage_v() / 1e3
-        });
         m.insert("battery_remaining_kwh".into(), json!(remaining_kwh));
         m.insert("engine_hours".into(), json!(self.engine_s / 3600.0));
         m.insert("co2_kg".into(), json!(fuel_burnt * props.co2_kg_per_kg));
@@ -912,7 +930,7 @@ impl HybridSim {
         m.insert(
             "average_ground_speed_kmh".into(),
             json!(if self.t_s > 0.0 {
-                self.distance_m / self.t_s * 3.6
+                self.log.distance_m() / self.t_s * 3.6
             } else {
                 0.0
             }),
@@ -931,7 +949,6 @@ impl HybridSim {
         if let Some(t) = self.fuel_out_at_s {
             m.insert("fuel_exhausted_at_s".into(), json!(t));
         }
-        m.insert("terrain_coverage".into(), json!(0.0));
         m.insert("notes".into(), json!(self.notes));
         let _ = outcome;
         m
@@ -965,7 +982,7 @@ impl Simulation for HybridSim {
         s(rec, "hybrid/flight/cl", l.fp.cl);
         s(rec, "hybrid/flight/drag_n", l.fp.drag_n);
         s(rec, "hybrid/flight/thrust_power_w", l.fp.thrust_power_w);
-        s(rec, "hybrid/flight/distance_m", self.distance_m);
+        s(rec, "hybrid/flight/distance_m", self.log.distance_m());
         s(rec, "hybrid/flight/mass_kg", self.mass_kg);
         s(rec, "hybrid/mission/segment_index", self.idx as f64);
         s(rec, "hybrid/powertrain/shaft_power_w", f.shaft_w);

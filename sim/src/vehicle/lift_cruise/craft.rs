@@ -34,6 +34,7 @@ use crate::control::attainable::{AxisAuthority, moment_authority};
 use crate::control::fcs::{Fcs, FcsInput, FcsOutput};
 use crate::control::mixer::{ControlAllocator, FixedMixer, RotorEffect, Thrusts, effectiveness};
 use crate::integrate::{Integrator, step_rigid_body};
+use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::rigid_body::{MassProperties, RigidBodyState, Wrench};
 use crate::runner::Outcome;
 use crate::scenario::evtol::{FaultBasis, FaultStrategy};
@@ -79,6 +80,10 @@ struct Lin {
     dq_dt: f64,
 }
 
+/// The components whose temperatures a craft reports under `max_temp_c`: the pack, and the
+/// hottest winding, magnet and inverter of the nine drives. The asset declares no limits yet.
+pub const TEMP_COMPONENTS: [&str; 4] = ["battery", "motor_winding", "motor_magnet", "inverter"];
+
 pub struct Craft {
     pub strategy: FaultStrategy,
     pub prefix: String,
@@ -102,6 +107,8 @@ pub struct Craft {
     pub active_fault: Option<Fault>,
     pub ended: Option<Outcome>,
     pub track: Trackers,
+    /// The common metrics (distance, pack energy, temperatures, path), at every tick.
+    pub log: FlightLog,
     pub last_fcs: Option<FcsOutput>,
     pub radar_alt_m: f64,
     pub surface: Option<String>,
@@ -203,6 +210,7 @@ impl Craft {
             [rate(airframe.asset.lift_rotor.collective_rate_max_deg_s); N_ROTORS];
         collective_rate_max_rad_s[PUSHER] = rate(airframe.asset.pusher.collective_rate_max_deg_s);
         let rpm_pusher = airframe.asset.pusher.rpm;
+        let pack_temp_c = pack.temp_c();
         Self {
             prefix: format!("strategy/{}", strategy.name()),
             strategy,
@@ -225,6 +233,17 @@ impl Craft {
             faults,
             active_fault: None,
             ended: None,
+            log: FlightLog::new(
+                {
+                    let p = enu_from_ned(&body.pos_ned_m);
+                    [p.x, p.y, p.z]
+                },
+                TEMP_COMPONENTS
+                    .iter()
+                    .map(|c| TempChannel::new(*c, None))
+                    .collect(),
+                &[pack_temp_c],
+            ),
             track,
             last_fcs: None,
             radar_alt_m: 0.0,
@@ -592,6 +611,7 @@ impl Craft {
         self.last_wrench_parts = parts;
         let mass = self.mass;
         let g = crate::units::G0_MPS2;
+        let pos_before_ned_m = self.body.pos_ned_m;
         self.body = step_rigid_body(Integrator::Rk4, &self.body, dt_s, |s| {
             s.derivative(&mass, &wrench, g, &Vector3::zeros())
         });
@@ -630,6 +650,22 @@ impl Craft {
             self.pack.as_ref(),
             self.fcs.guidance.station_ne_m,
         );
+        let peak = |f: fn(&DriveSample) -> f64| self.drive.iter().map(f).fold(f64::NAN, f64::max);
+        let temps_c = [
+            self.pack.temp_c(),
+            peak(|d| d.winding_temp_c),
+            peak(|d| d.magnet_temp_c),
+            peak(|d| d.inverter_temp_c),
+        ];
+        let pos = enu_from_ned(&self.body.pos_ned_m);
+        self.log.step(&StepSample {
+            t_end_s: t_end,
+            dt_s,
+            ground_step_m: (self.body.pos_ned_m - pos_before_ned_m).xy().norm(),
+            pos_enu_m: [pos.x, pos.y, pos.z],
+            battery_power_w: pack_power_w,
+            temps_c: &temps_c,
+        });
         self.track.update_limits(
             t_s,
             dt_s,

@@ -40,7 +40,6 @@ pub const WINDOW_S: f64 = 5.0;
 pub struct Trackers {
     pub ref_time_s: f64,
     pub fault_time_s: Option<f64>,
-    pub energy_j: f64,
     pub flight_time_s: f64,
     sum_before: [f64; N_ROTORS],
     n_before: u64,
@@ -57,9 +56,6 @@ pub struct Trackers {
     pub min_soc: f64,
     pub final_soc: f64,
     pub initial_soc: f64,
-    max_battery_temp_c: f64,
-    max_inverter_temp_c: f64,
-    max_magnet_temp_c: f64,
     pub hover_capture_s: Option<f64>,
     peak_pack_power_w: f64,
     alt_ref_m: Option<f64>,
@@ -120,7 +116,6 @@ impl Trackers {
         Self {
             ref_time_s,
             fault_time_s,
-            energy_j: 0.0,
             flight_time_s: 0.0,
             sum_before: [0.0; N_ROTORS],
             n_before: 0,
@@ -137,9 +132,6 @@ impl Trackers {
             min_soc: initial_soc,
             final_soc: initial_soc,
             initial_soc,
-            max_battery_temp_c: f64::NEG_INFINITY,
-            max_inverter_temp_c: f64::NEG_INFINITY,
-            max_magnet_temp_c: f64::NEG_INFINITY,
             hover_capture_s: None,
             peak_pack_power_w: 0.0,
             alt_ref_m: None,
@@ -223,16 +215,12 @@ impl Trackers {
         station_ne: [f64; 2],
     ) {
         self.flight_time_s = t_s + dt_s;
-        self.energy_j += pack_power_w * dt_s;
         self.peak_pack_power_w = self.peak_pack_power_w.max(pack_power_w);
         let soc = pack.soc();
         self.min_soc = self.min_soc.min(soc);
         self.final_soc = soc;
-        self.max_battery_temp_c = self.max_battery_temp_c.max(pack.temp_c());
         for (i, d) in drives.iter().enumerate() {
             self.peak_winding_c[i] = self.peak_winding_c[i].max(d.winding_temp_c);
-            self.max_inverter_temp_c = self.max_inverter_temp_c.max(d.inverter_temp_c);
-            self.max_magnet_temp_c = self.max_magnet_temp_c.max(d.magnet_temp_c);
         }
         let r = self.ref_time_s;
         let (roll, pitch, yaw) = (body.euler_rad.x, body.euler_rad.y, body.euler_rad.z);
@@ -306,15 +294,6 @@ impl Trackers {
                 "peak_winding_temp_c": num(self.peak_winding_c[i]),
             }));
         }
-        let max_winding = self
-            .peak_winding_c
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let max_temp = max_winding
-            .max(self.max_inverter_temp_c)
-            .max(self.max_magnet_temp_c)
-            .max(self.max_battery_temp_c);
         let mut m = Map::new();
         m.insert("flight_time_s".into(), json!(self.flight_time_s));
         m.insert(
@@ -338,16 +317,10 @@ impl Trackers {
         m.insert("max_hover_drift_m".into(), num(self.max_drift_m));
         m.insert("final_soc".into(), num(self.final_soc));
         m.insert("min_soc".into(), num(self.min_soc));
-        m.insert("energy_used_kwh".into(), num(self.energy_j / 3.6e6));
         m.insert(
             "peak_battery_power_kw".into(),
             num(self.peak_pack_power_w / 1000.0),
         );
-        m.insert("max_temp_c".into(), num(max_temp));
-        m.insert("max_winding_temp_c".into(), num(max_winding));
-        m.insert("max_magnet_temp_c".into(), num(self.max_magnet_temp_c));
-        m.insert("max_inverter_temp_c".into(), num(self.max_inverter_temp_c));
-        m.insert("max_battery_temp_c".into(), num(self.max_battery_temp_c));
         m.insert(
             "hover_capture_s".into(),
             self.hover_capture_s

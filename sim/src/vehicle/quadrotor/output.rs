@@ -2,7 +2,6 @@
 
 use super::QuadrotorSim;
 use crate::frames::Geodetic;
-use crate::metrics::CommonMetrics;
 use crate::mission::quadrotor_trip::Phase;
 use crate::recorder::Recorder;
 use crate::runner::Outcome;
@@ -62,7 +61,7 @@ pub(super) fn record(sim: &QuadrotorSim, rec: &mut dyn Recorder) {
         ("vehicle/airspeed_mps", o.airspeed_mps),
         ("vehicle/ground_speed_mps", ve.hypot(vn)),
         ("vehicle/vertical_speed_mps", vu),
-        ("vehicle/distance_flown_m", sim.distance_flown_m),
+        ("vehicle/distance_flown_m", sim.log.distance_m()),
         ("vehicle/distance_to_go_m", o.to_go_m),
         ("control/thrust_n", o.thrust_n),
         ("control/tpp_pitch_deg", o.pitch_rad.to_degrees()),
@@ -114,7 +113,8 @@ pub(super) fn metrics(sim: &QuadrotorSim, outcome: &Outcome) -> Map<String, Valu
             })
         })
         .collect();
-    let energy_kwh: f64 = sim.phase_totals.iter().map(|t| t.energy_j).sum::<f64>() / 3.6e6;
+    // the vehicle's electrical energy (before the pack normalisation), the sum of the phases'
+    let electric_kwh: f64 = sim.phase_totals.iter().map(|t| t.energy_j).sum::<f64>() / 3.6e6;
     let b = sim.battery.model();
     let plan = sim.plan();
     let cruise_battery_w = sim.cruise_power_w * sim.power_scale;
@@ -125,36 +125,16 @@ pub(super) fn metrics(sim: &QuadrotorSim, outcome: &Outcome) -> Map<String, Valu
         .iter()
         .map(|(t, p)| json!({"t_s": t, "phase": p.name()}))
         .collect();
-    let clearance = sim.terrain.clearance(&sim.path_enu_m);
-    let mut max_temp_c = std::collections::BTreeMap::new();
-    max_temp_c.insert("battery".to_string(), sim.max_battery_temp_c);
-    let common = CommonMetrics {
-        flight_time_s: sim.flight_time_s,
-        distance_m: sim.distance_flown_m,
-        final_soc: b.soc(),
-        final_available_energy_kwh: available_kwh,
-        energy_used_kwh: energy_kwh,
-        min_agl_m: clearance.min_agl_m,
-        terrain_coverage: clearance.coverage,
-        min_agl_resolution: clearance.min_agl_resolution.clone(),
-        min_agl_warning: clearance.min_agl_warning.clone(),
-        terrain_coverage_by_resolution: clearance.by_resolution.clone(),
-        terrain_unchecked_fraction: (1.0 - clearance.coverage).clamp(0.0, 1.0),
-        max_temp_c,
-        limit_exceedances: vec![],
-    };
+    let (common, _) = sim
+        .log
+        .common(&sim.terrain, sim.flight_time_s, b.soc(), available_kwh);
     let mut m = common.into_map();
     let kv: Vec<(&str, Value)> = vec![
-        (
-            "terrain_checked_length_m",
-            json!(clearance.checked_length_m),
-        ),
-        ("terrain_note", json!(clearance.note)),
         ("vehicle", json!(sim.asset.name)),
         ("phases", Value::Array(phases)),
         ("phase_entries", Value::Array(entries)),
         ("route_distance_m", json!(plan.distance_m)),
-        ("distance_flown_m", json!(sim.distance_flown_m)),
+        ("distance_flown_m", json!(sim.log.distance_m())),
         ("from", json!(plan.from.ident)),
         ("to", json!(plan.to.ident)),
         ("cruise_alt_msl_m", json!(plan.cruise_alt_msl_m)),
@@ -162,7 +142,7 @@ pub(super) fn metrics(sim: &QuadrotorSim, outcome: &Outcome) -> Map<String, Valu
         ("cruise_airspeed_mps", json!(plan.speeds.cruise_mps)),
         ("descent_airspeed_mps", json!(plan.speeds.descent_mps)),
         ("approach_airspeed_mps", json!(plan.speeds.approach_mps)),
-        ("battery_energy_kwh", json!(sim.battery_energy_j / 3.6e6)),
+        ("electric_energy_kwh", json!(electric_kwh)),
         ("max_power_kw", json!(sim.max_electric_w / 1e3)),
         ("cruise_power_kw", json!(sim.cruise_power_w / 1e3)),
         ("battery_model", json!(sim.battery_model.name())),
@@ -181,7 +161,6 @@ pub(super) fn metrics(sim: &QuadrotorSim, outcome: &Outcome) -> Map<String, Valu
             json!(sim.battery.voltage_v(sim.out.current_a)),
         ),
         ("min_voltage_v", json!(sim.min_voltage_v)),
-        ("max_battery_temp_c", json!(sim.max_battery_temp_c)),
         (
             "eod_reached",
             json!(matches!(outcome, Outcome::EnergyExhausted { .. })),

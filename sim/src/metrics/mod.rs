@@ -1,11 +1,20 @@
-//! Run metrics: the common report every vehicle fills (`flight_time_s`, `final_soc`, energies,
-//! terrain clearance, peak temperatures, limit exceedances), and helpers that derive metrics from
-//! recorded series. Vehicle-specific metrics are added beside these keys.
+//! Run metrics: the common report every vehicle class fills with the same keys, types and
+//! meanings ([`CommonMetrics`], documented in `docs/metrics.md`), accumulated online at the
+//! simulation step by a [`FlightLog`]; vehicle-specific metrics are added beside these keys under
+//! their own names.
 
-use crate::recorder::memory::Series;
+pub mod flight_log;
+
+pub use flight_log::{FlightLog, StepSample, TempChannel};
+
 use crate::vehicle::terrain_view::CoverageShare;
 use serde::Serialize;
 use std::collections::BTreeMap;
+
+/// Version of the metrics schema (`metrics_schema` in every run's metrics; `docs/metrics.md`).
+/// 2: one schema for every vehicle class (energies from the battery terminals at the step,
+/// `max_temp_c` an object for every class, terrain keys everywhere).
+pub const METRICS_SCHEMA_VERSION: u32 = 2;
 
 /// A period during which a temperature stayed above its limit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,10 +29,17 @@ pub struct LimitExceedance {
 /// The keys every run reports (SPEC §2 metrics; issue 2 item 9).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CommonMetrics {
+    /// [`METRICS_SCHEMA_VERSION`].
+    pub metrics_schema: u32,
     pub flight_time_s: f64,
+    /// Ground distance flown, m.
     pub distance_m: f64,
     pub final_soc: f64,
+    /// Energy the battery could still deliver at the end, kWh (the class's own definition of
+    /// "available": `docs/metrics.md`).
     pub final_available_energy_kwh: f64,
+    /// Net energy delivered at the battery terminals (discharge less regeneration and charging),
+    /// integrated at the simulation step, kWh. Fuel energy is reported apart (`fuel_energy_kwh`).
     pub energy_used_kwh: f64,
     /// Minimum height above terrain along the flown path, m (`null` when no terrain data covered it).
     pub min_agl_m: Option<f64>,
@@ -38,8 +54,15 @@ pub struct CommonMetrics {
     pub terrain_coverage_by_resolution: Vec<CoverageShare>,
     /// Fraction of the flown path (by length) that could not be checked, 0–1.
     pub terrain_unchecked_fraction: f64,
-    /// Peak temperatures by component, °C.
+    /// Length of the path checked against terrain data, m.
+    pub terrain_checked_length_m: f64,
+    /// The terrain check in words (what was checked, on which grid, or why nothing was).
+    pub terrain_note: String,
+    /// Peak temperature of each component the class models, °C (at the simulation step).
     pub max_temp_c: BTreeMap<String, f64>,
+    /// The temperature limits the assets declare, °C (components without one are absent).
+    pub temp_limits_c: BTreeMap<String, f64>,
+    /// Periods above those limits, earliest first.
     pub limit_exceedances: Vec<LimitExceedance>,
 }
 
@@ -50,49 +73,6 @@ impl CommonMetrics {
             _ => serde_json::Map::new(),
         }
     }
-}
-
-/// Periods where `series` exceeds `limit_c`. A period still open at the end lasts to the last sample.
-pub fn exceedances(series: &Series, limit_c: f64, component: &str) -> Vec<LimitExceedance> {
-    let mut out = Vec::new();
-    let mut open: Option<(f64, f64)> = None; // (start, max)
-    for (t, v) in series.t_s.iter().zip(&series.values) {
-        match (&mut open, *v > limit_c) {
-            (None, true) => open = Some((*t, *v)),
-            (Some((_, m)), true) => *m = m.max(*v),
-            (Some((start, m)), false) => {
-                out.push(LimitExceedance {
-                    component: component.to_owned(),
-                    start_s: *start,
-                    duration_s: t - *start,
-                    max_c: *m,
-                    limit_c,
-                });
-                open = None;
-            }
-            (None, false) => {}
-        }
-    }
-    if let (Some((start, m)), Some(t_end)) = (open, series.t_s.last()) {
-        out.push(LimitExceedance {
-            component: component.to_owned(),
-            start_s: start,
-            duration_s: t_end - start,
-            max_c: m,
-            limit_c,
-        });
-    }
-    out
-}
-
-/// Trapezoidal integral of a series over time (e.g. power → energy, J for W).
-pub fn integrate(series: &Series) -> f64 {
-    series
-        .t_s
-        .windows(2)
-        .zip(series.values.windows(2))
-        .map(|(t, v)| 0.5 * (v[0] + v[1]) * (t[1] - t[0]))
-        .sum()
 }
 
 /// Look up a dotted path (`max_temp_c.motor`, `rotors.0.peak_winding_temp_c`) in a metrics object.
@@ -111,33 +91,6 @@ pub fn lookup<'a>(metrics: &'a serde_json::Value, path: &str) -> Option<&'a serd
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn exceedance_periods() {
-        let s = Series {
-            t_s: (0..10).map(|i| i as f64).collect(),
-            values: vec![50., 61., 65., 59., 50., 70., 72., 71., 73., 74.],
-        };
-        let e = exceedances(&s, 60.0, "battery");
-        assert_eq!(e.len(), 2);
-        assert_eq!(
-            (e[0].start_s, e[0].duration_s, e[0].max_c),
-            (1.0, 2.0, 65.0)
-        );
-        assert_eq!(
-            (e[1].start_s, e[1].duration_s, e[1].max_c),
-            (5.0, 4.0, 74.0)
-        );
-    }
-
-    #[test]
-    fn trapezoid_integral_is_exact_for_linear_series() {
-        let s = Series {
-            t_s: vec![0.0, 1.0, 3.0],
-            values: vec![0.0, 2.0, 6.0],
-        };
-        assert_eq!(integrate(&s), 9.0); // ∫0..3 2t dt
-    }
 
     #[test]
     fn lookup_paths() {
