@@ -278,15 +278,17 @@ pub fn metric_exceedances(metrics: &serde_json::Map<String, serde_json::Value>) 
 }
 
 /// Events of the run; those on a `limits` path or mentioning an exceedance are exceedances.
+/// The outcome's event is left out: the panel shows the outcome above the list.
 pub fn collect_events(series: &MemoryRecorder) -> Vec<RunEvent> {
     series
         .events
         .iter()
-        .map(|(t, path, text)| RunEvent {
-            t_s: *t,
-            path: path.clone(),
-            text: text.clone(),
-            is_exceedance: path.contains("limit") || text.to_lowercase().contains("exceed"),
+        .filter(|e| e.path != "run/outcome")
+        .map(|e| RunEvent {
+            t_s: e.t_s,
+            path: e.path.clone(),
+            text: e.text.clone(),
+            is_exceedance: e.path.contains("limit") || e.text.to_lowercase().contains("exceed"),
         })
         .collect()
 }

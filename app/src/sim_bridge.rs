@@ -46,8 +46,8 @@ impl Recorder for RerunSinks {
     fn trail_point(&mut self, path: &str, pos: [f64; 3]) {
         self.0.iter_mut().for_each(|r| r.trail_point(path, pos));
     }
-    fn event(&mut self, path: &str, text: &str) {
-        self.0.iter_mut().for_each(|r| r.event(path, text));
+    fn event(&mut self, path: &str, level: voltwake_sim::events::Level, text: &str) {
+        self.0.iter_mut().for_each(|r| r.event(path, level, text));
     }
     fn static_mesh(&mut self, path: &str, mesh: &voltwake_sim::recorder::Mesh) {
         self.0.iter_mut().for_each(|r| r.static_mesh(path, mesh));

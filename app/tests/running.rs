@@ -42,7 +42,11 @@ impl Simulation for Scripted {
         rec.scalar("battery/soc", 1.0 - 0.001 * self.n as f64);
         rec.scalar("motor/winding_temp_c", 20.0 + 0.1 * self.n as f64);
         if self.n == 10 {
-            rec.event("limits/motor_temp", "exceeded 120 °C");
+            rec.event(
+                "limits/motor_temp",
+                voltwake_sim::events::Level::Warn,
+                "exceeded 120 °C",
+            );
         }
     }
     fn record_static(&self, _rec: &mut dyn Recorder) {}

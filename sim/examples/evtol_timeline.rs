@@ -66,8 +66,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{p}: roof line (north {roof_north:.1} m) crossed at {:?} s",
             cross
         );
-        for (t, e) in &c.events_log {
-            println!("  {t:7.3} s  {e}");
+        for e in report
+            .series
+            .events
+            .iter()
+            .filter(|e| e.path.starts_with(&format!("{p}/")))
+        {
+            println!("  {:7.3} s  {:5} {}", e.t_s, e.level.name(), e.text);
         }
     }
     let m = &report.metrics;

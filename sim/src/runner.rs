@@ -2,6 +2,7 @@
 //! to an event that ends it), feeds the recorder at every output tick, and returns a report.
 //! The CLI, the editor and the tests all call [`run`].
 
+use crate::events::{Event, Level};
 use crate::recorder::{MemoryRecorder, MultiRecorder, Recorder};
 use crate::time::Clock;
 use serde::Serialize;
@@ -39,6 +40,20 @@ impl Outcome {
             | Outcome::EnergyExhausted { t_s, .. }
             | Outcome::Diverged { t_s, .. }
             | Outcome::Untrimmable { t_s, .. } => *t_s,
+        }
+    }
+    /// The level of the outcome's event: completion is routine, a physical end (terrain,
+    /// energy, domain, time limit) must be seen, a divergence, untrimmable segment or crash is
+    /// an error.
+    pub fn level(&self) -> Level {
+        match self {
+            Outcome::Completed { .. } | Outcome::Cancelled { .. } => Level::Info,
+            Outcome::TimeLimit { .. }
+            | Outcome::LeftDomain { .. }
+            | Outcome::EnergyExhausted { .. } => Level::Warn,
+            Outcome::Crashed { .. } | Outcome::Diverged { .. } | Outcome::Untrimmable { .. } => {
+                Level::Error
+            }
         }
     }
     /// A run that should make a command-line tool exit non-zero.
@@ -84,6 +99,11 @@ pub trait Simulation: Send {
     fn record(&self, rec: &mut dyn Recorder);
     /// Log static content once (terrain mesh, route, airports, buildings, wake slices).
     fn record_static(&self, rec: &mut dyn Recorder);
+    /// The events pushed since the last call (the runner logs each at its own time after every
+    /// step: [`crate::events`]).
+    fn take_events(&mut self) -> Vec<Event> {
+        Vec::new()
+    }
     /// Metrics of the finished run, from the recorded series; a JSON object.
     fn metrics(
         &self,
@@ -140,6 +160,13 @@ pub fn run(
         sinks.set_time(0.0);
         sim.record_static(&mut sinks);
         sim.record(&mut sinks);
+        let emit = |sim: &mut dyn Simulation, sinks: &mut MultiRecorder| {
+            for e in sim.take_events() {
+                sinks.set_time(e.t_s);
+                sinks.event(&e.path, e.level, &e.text);
+            }
+        };
+        emit(sim, &mut sinks);
         loop {
             if let Some(c) = control
                 && c.cancel.load(Ordering::Relaxed)
@@ -153,6 +180,7 @@ pub fn run(
             }
             let step = sim.step(&clock);
             clock.advance();
+            emit(sim, &mut sinks);
             let end = matches!(step, Step::End(_));
             if end || clock.every(every) {
                 sinks.set_time(clock.t_s());
@@ -167,6 +195,8 @@ pub fn run(
                 break;
             }
         }
+        sinks.set_time(outcome.t_s());
+        sinks.event("run/outcome", outcome.level(), &outcome.describe());
     }
     let mut metrics = sim.metrics(&memory, &outcome);
     metrics.insert(

@@ -91,9 +91,10 @@ fn evtol_fault_scene_on_the_baked_table() {
             "{strat}: at the fault {d19} m from the station at {gs19} m/s"
         );
         assert!(
-            s.events.iter().any(|(t, p, e)| p.contains(strat)
-                && e.contains("rotor 1 torque limited")
-                && (*t - 19.0).abs() < 0.1),
+            s.events.iter().any(|e| e.path.contains(strat)
+                && e.text.contains("rotor 1 torque limited")
+                && e.level == voltwake_sim::events::Level::Warn
+                && (e.t_s - 19.0).abs() < 0.1),
             "{strat}: fault event"
         );
         let rotors = sm["rotors"].as_array().unwrap();

@@ -239,7 +239,7 @@ fn lift_cruise_fault_scene_compares_strategies() {
             .series
             .events
             .iter()
-            .any(|(t, _, e)| e.contains("rotor 1 torque limited") && (*t - 19.0).abs() < 0.1)
+            .any(|e| e.text.contains("rotor 1 torque limited") && (e.t_s - 19.0).abs() < 0.1)
     );
 }
 

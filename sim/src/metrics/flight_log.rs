@@ -1,9 +1,11 @@
 //! The common metrics accumulated online, at every simulation step (never from the recorded
 //! series, so they do not change with the output rate): ground distance, battery energy, peak
 //! temperatures and the periods above their limits, and the flown path for the terrain check,
-//! kept at a fixed interval of simulated time.
+//! kept at a fixed interval of simulated time. It also holds the vehicle's [`EventLog`]: the
+//! limit crossings it sees, and whatever the vehicle pushes (phase, mode, segment changes).
 
 use super::{CommonMetrics, LimitExceedance, METRICS_SCHEMA_VERSION};
+use crate::events::{Event, EventLog, Level};
 use crate::vehicle::terrain_view::{Clearance, TerrainView};
 use std::collections::BTreeMap;
 
@@ -49,22 +51,36 @@ impl TempTrack {
         }
     }
 
-    fn sample(&mut self, t_s: f64, temp_c: f64) {
+    /// Take a sample; the event text and level when it crosses the limit.
+    fn sample(&mut self, t_s: f64, temp_c: f64) -> Option<(Level, String)> {
         if temp_c > self.max_c || self.max_c.is_nan() {
             self.max_c = temp_c;
         }
-        let Some(limit_c) = self.channel.limit_c else {
-            return;
-        };
+        let limit_c = self.channel.limit_c?;
+        let name = &self.channel.component;
         match (self.open, temp_c > limit_c) {
-            (None, true) => self.open = Some((t_s, temp_c)),
-            (Some((start, m)), true) => self.open = Some((start, m.max(temp_c))),
+            (None, true) => {
+                self.open = Some((t_s, temp_c));
+                Some((
+                    Level::Warn,
+                    format!("{name} above its {limit_c:.0} °C limit ({temp_c:.1} °C)"),
+                ))
+            }
+            (Some((start, m)), true) => {
+                self.open = Some((start, m.max(temp_c)));
+                None
+            }
             (Some((start, m)), false) => {
                 let e = self.exceedance(start, t_s, m, limit_c);
+                let text = format!(
+                    "{name} back below its {limit_c:.0} °C limit after {:.1} s (peak {m:.1} °C)",
+                    e.duration_s
+                );
                 self.closed.push(e);
                 self.open = None;
+                Some((Level::Info, text))
             }
-            (None, false) => {}
+            (None, false) => None,
         }
     }
 }
@@ -95,6 +111,8 @@ pub struct FlightLog {
     path_enu_m: Vec<[f64; 3]>,
     last_pos_enu_m: [f64; 3],
     next_path_t_s: f64,
+    events: EventLog,
+    limits_path: String,
 }
 
 impl FlightLog {
@@ -109,8 +127,11 @@ impl FlightLog {
                 closed: Vec::new(),
             })
             .collect();
+        let mut events = EventLog::default();
         for (t, c) in temps.iter_mut().zip(start_temps_c) {
-            t.sample(0.0, *c);
+            if let Some((level, text)) = t.sample(0.0, *c) {
+                events.push(0.0, "limits", level, text);
+            }
         }
         Self {
             t_s: 0.0,
@@ -120,7 +141,25 @@ impl FlightLog {
             path_enu_m: vec![start_enu_m],
             last_pos_enu_m: start_enu_m,
             next_path_t_s: PATH_INTERVAL_S,
+            events,
+            limits_path: "limits".into(),
         }
+    }
+
+    /// Log limit crossings under `path` (default `limits`; a lift+cruise strategy its own).
+    pub fn with_limits_path(mut self, path: &str) -> Self {
+        self.limits_path = path.to_owned();
+        self
+    }
+
+    /// Push an event of the vehicle (logged by the runner at `t_s`).
+    pub fn event(&mut self, t_s: f64, path: &str, level: Level, text: impl Into<String>) {
+        self.events.push(t_s, path, level, text);
+    }
+
+    /// The events pushed since the last call, in time order.
+    pub fn take_events(&mut self) -> Vec<Event> {
+        self.events.take()
     }
 
     /// Account for one simulation step.
@@ -129,7 +168,9 @@ impl FlightLog {
         self.distance_m += s.ground_step_m;
         self.battery_energy_j += s.battery_power_w * s.dt_s;
         for (t, c) in self.temps.iter_mut().zip(s.temps_c) {
-            t.sample(s.t_end_s, *c);
+            if let Some((level, text)) = t.sample(s.t_end_s, *c) {
+                self.events.push(s.t_end_s, &self.limits_path, level, text);
+            }
         }
         self.last_pos_enu_m = s.pos_enu_m;
         // A tolerance of a thousandth of a step keeps accumulated float time on the grid.
@@ -255,6 +296,13 @@ mod tests {
             (5.0, 4.0, 74.0)
         );
         assert_eq!(log.max_temp_c()["battery"], 74.0);
+        // two crossings up (WARN), one back down (INFO), at the steps they happened
+        let mut log = log;
+        let ev: Vec<(f64, Level)> = log.take_events().iter().map(|e| (e.t_s, e.level)).collect();
+        assert_eq!(
+            ev,
+            [(1.0, Level::Warn), (3.0, Level::Info), (5.0, Level::Warn)]
+        );
     }
 
     #[test]

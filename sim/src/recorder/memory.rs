@@ -1,6 +1,7 @@
 //! In-memory series: what metrics, plots and tests read.
 
 use super::Recorder;
+use crate::events::{Event, Level};
 use std::collections::HashMap;
 
 /// Keeps every scalar series (time stamps and values) and every event, in memory.
@@ -16,7 +17,7 @@ pub struct MemoryRecorder {
     index: HashMap<String, usize>,
     cursor: usize,
     /// (time, path, text) of every event, in order.
-    pub events: Vec<(f64, String, String)>,
+    pub events: Vec<Event>,
 }
 
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -122,9 +123,13 @@ impl Recorder for MemoryRecorder {
         s.t_s.push(t);
         s.values.push(value);
     }
-    fn event(&mut self, path: &str, text: &str) {
-        self.events
-            .push((self.t_s, path.to_owned(), text.to_owned()));
+    fn event(&mut self, path: &str, level: Level, text: &str) {
+        self.events.push(Event {
+            t_s: self.t_s,
+            path: path.to_owned(),
+            level,
+            text: text.to_owned(),
+        });
     }
 }
 

@@ -3,6 +3,7 @@
 //! (`rerun` feature, [`rerun_rec`]). Entity paths are the names of the series everywhere (CSV
 //! columns, Rerun entities, metrics) and are listed in `docs/entity-paths.md`.
 
+use crate::events::Level;
 pub mod csv_rec;
 pub mod memory;
 #[cfg(feature = "rerun")]
@@ -80,8 +81,9 @@ pub trait Recorder {
     fn pose(&mut self, _path: &str, _pos_enu_m: [f64; 3], _quat_enu_from_body_xyzw: [f64; 4]) {}
     /// Append a point to a growing trail (the flown path).
     fn trail_point(&mut self, _path: &str, _pos_enu_m: [f64; 3]) {}
-    /// A discrete event (fault, mode change, limit exceedance) at the current time.
-    fn event(&mut self, _path: &str, _text: &str) {}
+    /// A discrete event (fault, mode change, limit exceedance) at the current time, with its
+    /// level ([`crate::events`]).
+    fn event(&mut self, _path: &str, _level: Level, _text: &str) {}
     /// Static geometry, logged once.
     fn static_mesh(&mut self, _path: &str, _mesh: &Mesh) {}
     fn static_line_strip(&mut self, _path: &str, _points_enu_m: &[[f64; 3]], _color_rgba: [u8; 4]) {
@@ -133,8 +135,10 @@ impl Recorder for MultiRecorder<'_> {
     fn trail_point(&mut self, path: &str, pos: [f64; 3]) {
         self.sinks.iter_mut().for_each(|s| s.trail_point(path, pos));
     }
-    fn event(&mut self, path: &str, text: &str) {
-        self.sinks.iter_mut().for_each(|s| s.event(path, text));
+    fn event(&mut self, path: &str, level: Level, text: &str) {
+        self.sinks
+            .iter_mut()
+            .for_each(|s| s.event(path, level, text));
     }
     fn static_mesh(&mut self, path: &str, mesh: &Mesh) {
         self.sinks

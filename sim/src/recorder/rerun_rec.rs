@@ -201,10 +201,15 @@ impl Recorder for RerunRecorder {
             self.last_trail_s = t;
         }
     }
-    fn event(&mut self, path: &str, text: &str) {
+    fn event(&mut self, path: &str, level: crate::events::Level, text: &str) {
+        let level = match level {
+            crate::events::Level::Info => rerun::TextLogLevel::INFO,
+            crate::events::Level::Warn => rerun::TextLogLevel::WARN,
+            crate::events::Level::Error => rerun::TextLogLevel::ERROR,
+        };
         let r = self.rec.log(
             path,
-            &rerun::TextLog::new(text.to_owned()).with_level(rerun::TextLogLevel::WARN),
+            &rerun::TextLog::new(text.to_owned()).with_level(level),
         );
         self.note(r);
     }

@@ -18,6 +18,7 @@ use super::terrain_view::TerrainView;
 use crate::airframe::fixed_wing::{AirframeParams, Controls};
 use crate::atmosphere::{AirState, Atmosphere, cas_from_tas, tas_from_cas};
 use crate::control::fixed_wing_autopilot::{AutopilotTarget, FixedWingAutopilot, LongitudinalMode};
+use crate::events::{Event, Level};
 use crate::frames::{LocalFrame, wrap_360};
 use crate::integrate::{Integrator, step_rigid_body};
 use crate::metrics::{FlightLog, StepSample, TempChannel};
@@ -464,6 +465,15 @@ impl FixedWingSim {
                 self.last_trim_alt_m = self.state.alt_msl_m();
                 self.leg_trims[self.leg] = Some(tp);
                 self.progress = LegProgress::new(self.t_s, psi, self.state.alt_msl_m());
+                let (prev, leg) = (&self.plan.legs[self.leg - 1], &self.plan.legs[self.leg]);
+                if prev.segment != leg.segment {
+                    self.log.event(
+                        self.t_s,
+                        "route/events",
+                        Level::Info,
+                        format!("route.segments[{}] ({}) begins", leg.segment, leg.kind),
+                    );
+                }
                 None
             }
             Err(e) => {
@@ -799,6 +809,10 @@ impl Simulation for FixedWingSim {
             colors_rgba: vec![[250, 250, 250, 255]; 4],
         };
         rec.static_mesh("world/aircraft/glyph", &glyph);
+    }
+
+    fn take_events(&mut self) -> Vec<Event> {
+        self.log.take_events()
     }
 
     fn metrics(

@@ -532,8 +532,16 @@ impl Simulation for LiftCruiseSim {
     fn record(&self, rec: &mut dyn Recorder) {
         for c in &self.crafts {
             c.record(rec, &self.airframe);
-            c.record_events(rec);
         }
+    }
+    fn take_events(&mut self) -> Vec<crate::events::Event> {
+        let mut out: Vec<crate::events::Event> = self
+            .crafts
+            .iter_mut()
+            .flat_map(|c| c.log.take_events())
+            .collect();
+        out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+        out
     }
     fn record_static(&self, rec: &mut dyn Recorder) {
         let boxes: Vec<BoxShape> = self

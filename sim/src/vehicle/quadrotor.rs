@@ -22,6 +22,7 @@ use super::BuildError;
 use super::terrain_view::TerrainView;
 use crate::airframe::multirotor::{MultirotorAero, PowerBreakdown};
 use crate::atmosphere::Atmosphere;
+use crate::events::{Event, Level};
 use crate::frames::LocalFrame;
 use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::mission::quadrotor_trip::{
@@ -38,7 +39,6 @@ use crate::time::Clock;
 use crate::wind::SteadyWind;
 use asset::QuadrotorAsset;
 use dynamics::{Air, PointMass};
-use std::cell::Cell;
 
 fn scene_error(e: SceneError) -> BuildError {
     match e {
@@ -195,7 +195,6 @@ pub struct QuadrotorSim {
     min_voltage_v: f64,
     /// (time, phase) of every phase entry.
     phase_log: Vec<(f64, Phase)>,
-    events_emitted: Cell<usize>,
     /// (t_s, vehicle electrical power W) at every tick: the input of the pack-normalisation
     /// study ([`crate::mission::quadrotor_trip::study`]).
     pub power_history: Vec<(f64, f64)>,
@@ -381,15 +380,23 @@ pub fn build_quadrotor(loaded: &LoadedScene) -> Result<QuadrotorSim, BuildError>
         out: TickOut::default(),
         phase_totals: [PhaseTotals::default(); 6],
         flight_time_s: 0.0,
-        log: FlightLog::new(
-            start_enu_m,
-            vec![TempChannel::new("battery", None)],
-            &[temp0_c],
-        ),
+        log: {
+            let mut log = FlightLog::new(
+                start_enu_m,
+                vec![TempChannel::new("battery", None)],
+                &[temp0_c],
+            );
+            log.event(
+                0.0,
+                "mission/phase",
+                Level::Info,
+                Phase::VerticalTakeoff.name(),
+            );
+            log
+        },
         max_electric_w: 0.0,
         min_voltage_v: v0,
         phase_log: vec![(0.0, Phase::VerticalTakeoff)],
-        events_emitted: Cell::new(0),
         power_history: Vec::new(),
         asset,
     })
@@ -470,6 +477,7 @@ impl Simulation for QuadrotorSim {
         let cmd = self.guidance.update(t, dt, &k, wind);
         if let Some(p) = cmd.entered {
             self.phase_log.push((t, p));
+            self.log.event(t, "mission/phase", Level::Info, p.name());
         }
         let f = self.aero.flat_plate_area_m2;
         let thrust = dynamics::thrust_for_accel(&x, cmd.accel_enu_mps2, self.mass_kg, &step_air, f);
@@ -592,6 +600,10 @@ impl Simulation for QuadrotorSim {
 
     fn record(&self, rec: &mut dyn crate::recorder::Recorder) {
         output::record(self, rec);
+    }
+
+    fn take_events(&mut self) -> Vec<Event> {
+        self.log.take_events()
     }
 
     fn record_static(&self, rec: &mut dyn crate::recorder::Recorder) {

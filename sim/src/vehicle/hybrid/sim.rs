@@ -588,13 +588,16 @@ impl HybridSim {
         false
     }
 
-    fn advance_segment(&mut self, rec: Option<&mut dyn Recorder>) {
+    fn advance_segment(&mut self) {
         let s = &mut self.stats[self.idx];
         s.end_course_deg = self.last.course_deg;
         s.end_alt_m = self.alt_m;
-        if let Some(r) = rec {
-            r.event("hybrid/segment", &format!("end {}", s.name));
-        }
+        let text = match self.stats.get(self.idx + 1) {
+            Some(next) => format!("end {}; begin {}", self.stats[self.idx].name, next.name),
+            None => format!("end {}", self.stats[self.idx].name),
+        };
+        self.log
+            .event(self.t_s, "hybrid/segment", crate::events::Level::Info, text);
         self.idx += 1;
         self.t_seg_s = 0.0;
         self.dist_seg_m = 0.0;
@@ -626,7 +629,7 @@ impl HybridSim {
                 return Step::End(Outcome::Completed { t_s: self.t_s });
             };
             if self.segment_done(seg) {
-                self.advance_segment(None);
+                self.advance_segment();
                 continue;
             }
             break;
@@ -1006,6 +1009,9 @@ impl Simulation for HybridSim {
         s(rec, "hybrid/battery/voltage_v", l.voltage_v);
         s(rec, "hybrid/battery/current_a", l.current_a);
         s(rec, "hybrid/battery/power_w", l.voltage_v * l.current_a);
+    }
+    fn take_events(&mut self) -> Vec<crate::events::Event> {
+        self.log.take_events()
     }
     fn record_static(&self, rec: &mut dyn Recorder) {
         if self.quiet {

@@ -33,6 +33,7 @@ use crate::atmosphere::Atmosphere;
 use crate::control::attainable::{AxisAuthority, moment_authority};
 use crate::control::fcs::{Fcs, FcsInput, FcsOutput};
 use crate::control::mixer::{ControlAllocator, FixedMixer, RotorEffect, Thrusts, effectiveness};
+use crate::events::Level;
 use crate::integrate::{Integrator, step_rigid_body};
 use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::rigid_body::{MassProperties, RigidBodyState, Wrench};
@@ -115,9 +116,8 @@ pub struct Craft {
     pub tau_collective_s: f64,
     pub rpm_lift: f64,
     pub rpm_pusher: f64,
-    /// (time, text) of every event; recorded at the next output tick.
-    pub events_log: Vec<(f64, String)>,
-    events_recorded: std::cell::Cell<usize>,
+    /// Where this craft's events go (`strategy/<name>/events`).
+    events_path: String,
     t_now: f64,
     ticks: u64,
     /// Wall-clock-free per-stage work counters (evaluations), for the benchmark breakdown.
@@ -243,7 +243,8 @@ impl Craft {
                     .map(|c| TempChannel::new(*c, None))
                     .collect(),
                 &[pack_temp_c],
-            ),
+            )
+            .with_limits_path(&format!("strategy/{}/limits", strategy.name())),
             track,
             last_fcs: None,
             radar_alt_m: 0.0,
@@ -251,8 +252,7 @@ impl Craft {
             tau_collective_s,
             rpm_lift,
             rpm_pusher,
-            events_log: vec![],
-            events_recorded: std::cell::Cell::new(0),
+            events_path: format!("strategy/{}/events", strategy.name()),
             t_now: 0.0,
             ticks: 0,
             counters: StageCounters::default(),
@@ -361,29 +361,33 @@ impl Craft {
         };
         let fr = self.fault_fraction_of_rating(f.rotor, f.fraction);
         self.limit_drive(f.rotor, fr);
-        self.events_log.push((
+        self.log.event(
             self.t_now,
+            &self.events_path,
+            Level::Warn,
             format!(
                 "fault: rotor {} torque limited to {:.0} % {basis} ({:.0} N·m)",
                 f.rotor + 1,
                 f.fraction * 100.0,
                 self.drives[f.rotor].torque_limit_nm()
             ),
-        ));
+        );
         if self.strategy == FaultStrategy::Mirror
             && let Some(m) = mirror_of(f.rotor)
         {
             let fm = self.fault_fraction_of_rating(m, f.fraction);
             self.limit_drive(m, fm);
-            self.events_log.push((
+            self.log.event(
                 self.t_now,
+                &self.events_path,
+                Level::Info,
                 format!(
                     "mitigation: mirror rotor {} limited equally to {:.0} % {basis} ({:.0} N·m)",
                     m + 1,
                     f.fraction * 100.0,
                     self.drives[m].torque_limit_nm()
                 ),
-            ));
+            );
         }
         self.active_fault = Some(f);
     }
@@ -478,8 +482,12 @@ impl Craft {
         };
         let (out, mode_changed) = self.fcs.update(&input, dt_s);
         if mode_changed {
-            self.events_log
-                .push((self.t_now, format!("fcs mode: {}", self.fcs.mode.name())));
+            self.log.event(
+                self.t_now,
+                &self.events_path,
+                Level::Info,
+                format!("fcs mode: {}", self.fcs.mode.name()),
+            );
             self.track.on_mode_change(t_s, self.fcs.mode);
         }
         self.allocate(af, &out);
@@ -598,8 +606,12 @@ impl Craft {
                 wrench += w;
                 parts[3] = w;
                 if self.surface.is_none() {
-                    self.events_log
-                        .push((self.t_now, format!("touchdown on the {surface}")));
+                    self.log.event(
+                        self.t_now,
+                        &self.events_path,
+                        Level::Info,
+                        format!("touchdown on the {surface}"),
+                    );
                 }
                 self.surface = Some(surface);
             }
@@ -688,18 +700,23 @@ impl Craft {
             let quiet = e.logged >= saturation::SATURATION_EVENTS_PER_ROTOR;
             let who = saturation::actuator_name(i);
             match change {
-                EpisodeChange::Began if !quiet => self
-                    .events_log
-                    .push((t_s, format!("saturation: {who} at its {}", sat.describe()))),
+                EpisodeChange::Began if !quiet => self.log.event(
+                    t_s,
+                    &self.events_path,
+                    Level::Warn,
+                    format!("saturation: {who} at its {}", sat.describe()),
+                ),
                 EpisodeChange::Ended { at_s, duration_s } => {
                     e.logged += 1;
                     if !quiet {
-                        self.events_log.push((
+                        self.log.event(
                             at_s,
+                            &self.events_path,
+                            Level::Info,
                             format!(
                                 "saturation ended: {who} within its limits again after {duration_s:.2} s"
                             ),
-                        ));
+                        );
                     }
                 }
                 EpisodeChange::Began => {}

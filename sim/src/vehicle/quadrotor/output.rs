@@ -88,11 +88,6 @@ pub(super) fn record(sim: &QuadrotorSim, rec: &mut dyn Recorder) {
     ] {
         rec.scalar(path, v);
     }
-    let done = sim.events_emitted.get();
-    for (_, p) in sim.phase_log.iter().skip(done) {
-        rec.event("mission/phase", p.name());
-    }
-    sim.events_emitted.set(sim.phase_log.len());
 }
 
 pub(super) fn metrics(sim: &QuadrotorSim, outcome: &Outcome) -> Map<String, Value> {

@@ -127,15 +127,6 @@ impl Craft {
         }
         let _ = af;
     }
-
-    /// Record the events logged since the last output tick (`<prefix>/events`).
-    pub fn record_events(&self, rec: &mut dyn Recorder) {
-        let from = self.events_recorded.get();
-        for (_, text) in &self.events_log[from.min(self.events_log.len())..] {
-            rec.event(&format!("{}/events", self.prefix), text);
-        }
-        self.events_recorded.set(self.events_log.len());
-    }
 }
 
 /// Per-rotor series (`{n}` = rotor number), in the order [`Craft::record`] writes them.
