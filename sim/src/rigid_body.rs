@@ -23,6 +23,11 @@ impl MassProperties {
         let inertia = Matrix3::new(ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz);
         Self::from_tensor(mass_kg, inertia)
     }
+    /// The same body at another mass with the same mass distribution: the inertia tensor scales
+    /// with the mass (how every vehicle class applies a scene's `aircraft.mass_kg` override).
+    pub fn scaled_to_mass(&self, mass_kg: f64) -> Self {
+        Self::from_tensor(mass_kg, self.inertia_kg_m2 * (mass_kg / self.mass_kg))
+    }
     pub fn from_tensor(mass_kg: f64, inertia_kg_m2: Matrix3<f64>) -> Self {
         let inertia_inv = inertia_kg_m2
             .try_inverse()

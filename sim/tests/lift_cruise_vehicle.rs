@@ -443,3 +443,57 @@ fn lift_cruise_real_powertrain_hover() {
     let m = &report.metrics;
     assert!(m["energy_used_kwh"].as_f64().unwrap() > 0.5, "{m:?}");
 }
+
+/// The default component temperatures come from the ambient air at the start point's altitude
+/// (the roof of an elevated vertiport), not at sea level: ISA 15 °C − 6.5 K/km × H + ΔISA.
+#[test]
+fn lift_cruise_start_ambient_is_taken_at_the_rooftop_altitude() {
+    use voltwake_sim::vehicle::lift_cruise::{build_with, models, scene_environment};
+    let mut loaded = sup::scene("vertiport_building.toml");
+    let base_m = 1600.0;
+    loaded.scene.buildings[0].base_alt_msl_m = Some(base_m);
+    loaded.scene.atmosphere.isa_delta_c = 10.0;
+    loaded.scene.aircraft.battery.initial_temp_c = None;
+    let env = scene_environment(&loaded).unwrap();
+    let sim = build_with(&loaded, env, &models::components).unwrap();
+    let craft = &sim.crafts[0];
+    let start_alt_m = -craft.body.pos_ned_m.z;
+    assert!(
+        start_alt_m > base_m,
+        "start {start_alt_m} m on a {base_m} m base"
+    );
+    // ISA lapse on the geopotential altitude (US Standard Atmosphere 1976, r0 = 6,356,766 m)
+    let h_geopotential_m = 6_356_766.0 * start_alt_m / (6_356_766.0 + start_alt_m);
+    let isa_c = 15.0 - 0.0065 * h_geopotential_m + 10.0;
+    let batt_c = craft.pack.temp_c();
+    assert!(
+        (batt_c - isa_c).abs() < 1e-6,
+        "battery starts at {batt_c} °C, ambient at {start_alt_m:.0} m is {isa_c} °C"
+    );
+    // at sea level it would have been 25 °C: more than 10 K warmer
+    assert!(25.0 - batt_c > 10.0);
+}
+
+/// A mass override keeps the mass distribution: the inertia scales with the mass, as for the
+/// fixed-wing.
+#[test]
+fn lift_cruise_mass_override_scales_the_inertia() {
+    use voltwake_sim::vehicle::lift_cruise::{build_with, models, scene_environment};
+    let loaded = sup::scene("vertiport_building.toml");
+    let build = |loaded: &voltwake_sim::scenario::LoadedScene| {
+        let env = scene_environment(loaded).unwrap();
+        build_with(loaded, env, &models::components).unwrap()
+    };
+    let base = build(&loaded);
+    let m0 = base.crafts[0].mass;
+    let mut heavy = loaded.clone();
+    heavy.scene.aircraft.mass_kg = Some(1.05 * m0.mass_kg);
+    let m1 = build(&heavy).crafts[0].mass;
+    assert!((m1.mass_kg / m0.mass_kg - 1.05).abs() < 1e-12);
+    for (a, b) in m1.inertia_kg_m2.iter().zip(m0.inertia_kg_m2.iter()) {
+        assert!(
+            (a - 1.05 * b).abs() <= 1e-9 * b.abs().max(1.0),
+            "{a} vs 1.05 × {b}"
+        );
+    }
+}

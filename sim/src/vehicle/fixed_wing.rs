@@ -258,14 +258,14 @@ impl FixedWingSim {
         let m = &airframe.mass;
         let mass_kg = scene.aircraft.mass_kg.unwrap_or(m.mass_kg);
         // Inertia scales with mass (same mass distribution) when the take-off mass is overridden.
-        let k = mass_kg / m.mass_kg;
         let mass = MassProperties::new(
-            mass_kg,
-            m.ixx_kg_m2 * k,
-            m.iyy_kg_m2 * k,
-            m.izz_kg_m2 * k,
-            m.ixz_kg_m2 * k,
-        );
+            m.mass_kg,
+            m.ixx_kg_m2,
+            m.iyy_kg_m2,
+            m.izz_kg_m2,
+            m.ixz_kg_m2,
+        )
+        .scaled_to_mass(mass_kg);
         let dt_s = scene.sim.dt_s.unwrap_or(asset.dt_s);
         let output_hz = scene.sim.output_hz.unwrap_or(DEFAULT_OUTPUT_HZ);
         let output_every = ((1.0 / output_hz) / dt_s).round().max(1.0) as u64;

@@ -73,12 +73,14 @@ pub struct Components {
     pub bus_voltage_v: f64,
 }
 
-/// Makes the components for one craft: `(asset, asset file, initial rpm per rotor, scene)`.
+/// Makes the components for one craft: `(asset, asset file, initial rpm per rotor, scene,
+/// ambient air temperature at the start point °C)`.
 pub type ComponentFactory<'a> = dyn Fn(
         &LiftCruiseAsset,
         &std::path::Path,
         &[f64; N_ROTORS],
         &LoadedScene,
+        f64,
     ) -> Result<Components, LiftCruiseError>
     + 'a;
 
@@ -161,13 +163,16 @@ pub fn build_with(
     let airframe = LiftCruiseAirframe::new(asset, &asset_path.display().to_string())?;
     let a = &airframe.asset;
     let mass_kg = scene.aircraft.mass_kg.unwrap_or(a.mass.mass_kg);
+    // Inertia scales with mass (same mass distribution) when the mass is overridden, as for
+    // every class.
     let mass = MassProperties::new(
-        mass_kg,
+        a.mass.mass_kg,
         a.mass.ixx_kg_m2,
         a.mass.iyy_kg_m2,
         a.mass.izz_kg_m2,
         a.mass.ixz_kg_m2,
-    );
+    )
+    .scaled_to_mass(mass_kg);
     let atmosphere = Atmosphere::with_delta(scene.atmosphere.isa_delta_c);
     // faults
     let mut faults = vec![];
@@ -250,6 +255,9 @@ pub fn build_with(
     body.vel_body_mps = body_from_ned * v_ned;
     // wind at the CG and the hubs for the trim
     let pos_enu = [start_e, start_n, alt0];
+    // Ambient at the start point (its altitude MSL: the roof, not sea level) for the default
+    // component temperatures, as for every class (SPEC §2).
+    let start_ambient_c = atmosphere.oat_c(alt0);
     let w_at = |p: [f64; 3]| -> Result<Vector3<f64>, LiftCruiseError> {
         let w = env.wind.wind_enu_mps(p, 0.0).ok_or_else(|| {
             invalid(
@@ -318,7 +326,7 @@ pub fn build_with(
             r.settle_inflow(&op, &inst.frame);
             rotors.push(r);
         }
-        let mut comps = make(a, &asset_path, &trim.omega_rad_s, loaded)?;
+        let mut comps = make(a, &asset_path, &trim.omega_rad_s, loaded, start_ambient_c)?;
         for (d, l) in comps.drives.iter_mut().zip(trim.loads.iter()) {
             d.preload_torque(l.torque_nm);
         }
@@ -365,7 +373,7 @@ pub fn build_with(
     let dt_s = scene.sim.dt_s.unwrap_or(DEFAULT_DT_S);
     let output_hz = scene.sim.output_hz.unwrap_or(20.0);
     Ok(LiftCruiseSim {
-        inertia_diag: Vector3::new(a.mass.ixx_kg_m2, a.mass.iyy_kg_m2, a.mass.izz_kg_m2),
+        inertia_diag: mass.inertia_kg_m2.diagonal(),
         airframe,
         crafts,
         wind: env.wind,

@@ -100,6 +100,7 @@ pub fn components(
     _p: &Path,
     omega: &[f64; N_ROTORS],
     _s: &LoadedScene,
+    _ambient_c: f64,
 ) -> Result<Components, LiftCruiseError> {
     let drives: Vec<Box<dyn RotorDriveModel>> = (0..N_ROTORS)
         .map(|i| {

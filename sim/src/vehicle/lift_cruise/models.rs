@@ -102,19 +102,18 @@ impl PackModel for Ncm811Pack {
 
 /// The real components for one craft: eight lift drives, the pusher drive and the NCM811 pack,
 /// from the asset's drives file, at the scene's initial temperatures, SOC and SOH (SPEC
-/// defaults: battery at ambient, motor ambient + 10 °C).
+/// defaults: battery at the ambient of the start point, motor that + 10 °C).
 pub fn components(
     asset: &crate::airframe::lift_cruise::LiftCruiseAsset,
     asset_path: &std::path::Path,
     omega_rad_s: &[f64; crate::airframe::lift_cruise::N_ROTORS],
     loaded: &crate::scenario::LoadedScene,
+    ambient: f64,
 ) -> Result<super::Components, super::LiftCruiseError> {
     use crate::powertrain::lift_motor::LiftCruiseDrives;
     let path = crate::assets::resolve_relative(asset_path, std::path::Path::new(&asset.drives));
     let d = LiftCruiseDrives::load(&path)?;
     let scene = &loaded.scene;
-    let ambient =
-        crate::atmosphere::Atmosphere::with_delta(scene.atmosphere.isa_delta_c).oat_c(0.0);
     let motor_c = scene
         .aircraft
         .motor
