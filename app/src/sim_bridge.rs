@@ -34,6 +34,9 @@ struct RerunSinks(Vec<voltwake_sim::recorder::rerun_rec::RerunRecorder>);
 
 #[cfg(feature = "rerun")]
 impl Recorder for RerunSinks {
+    fn wants_geometry(&self) -> bool {
+        self.0.iter().any(|r| r.wants_geometry())
+    }
     fn set_time(&mut self, t_s: f64) {
         self.0.iter_mut().for_each(|r| r.set_time(t_s));
     }

@@ -32,6 +32,9 @@ impl Geodetic {
     }
 }
 
+/// Exact ellipsoid inversions every this many points in [`LocalFrame::latlon_along_east`].
+pub const ROW_ANCHOR_EVERY: usize = 16;
+
 /// Local tangent-plane frame at a scene origin. The origin's ECEF position and the ENU rotation
 /// are computed once, so a conversion costs one rotation and one ECEF ↔ geodetic step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,6 +95,40 @@ impl LocalFrame {
         (lat.to_degrees(), lon.to_degrees())
     }
 
+    /// [`LocalFrame::latlon_from_en`] of `count` points along east (`east0_m + i·spacing_m`,
+    /// fixed `north_m`) into `out`: exact every [`ROW_ANCHOR_EVERY`] points and at the last,
+    /// linear in between. The interpolation error is below L²·tan φ / (8 R²) rad over the
+    /// anchors' spacing L: a few millimetres for L = 16 × 30 m, so a terrain grid of millions
+    /// of nodes pays one ellipsoid inversion per 16 of them.
+    pub fn latlon_along_east(
+        &self,
+        east0_m: f64,
+        spacing_m: f64,
+        count: usize,
+        north_m: f64,
+        out: &mut Vec<(f64, f64)>,
+    ) {
+        out.clear();
+        if count == 0 {
+            return;
+        }
+        let at = |i: usize| self.latlon_from_en(east0_m + i as f64 * spacing_m, north_m);
+        let mut a = 0usize;
+        let mut pa = at(0);
+        out.push(pa);
+        while a + 1 < count {
+            let b = (a + ROW_ANCHOR_EVERY).min(count - 1);
+            let pb = at(b);
+            for i in a + 1..b {
+                let f = (i - a) as f64 / (b - a) as f64;
+                out.push((pa.0 + f * (pb.0 - pa.0), pa.1 + f * (pb.1 - pa.1)));
+            }
+            out.push(pb);
+            a = b;
+            pa = pb;
+        }
+    }
+
     /// `ned_from_geodetic`: NED position (north, east, −alt MSL) of a geodetic point.
     pub fn ned_from_geodetic(&self, p: &Geodetic) -> Vector3<f64> {
         let (e, n) = self.en_from_latlon(p.lat_deg, p.lon_deg);
@@ -147,6 +184,31 @@ pub fn wrap_360(angle_deg: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn latlon_rows_match_the_exact_inversion_to_a_centimetre() {
+        // a 120 km row of 30 m nodes, 60 km north of a 60° N origin (tan φ ≈ 1.8)
+        let f = LocalFrame::new(60.0, 10.0);
+        let (e0, ds, n, north) = (-60_000.0, 30.0, 4001, 60_000.0);
+        let mut row = Vec::new();
+        f.latlon_along_east(e0, ds, n, north, &mut row);
+        assert_eq!(row.len(), n);
+        let mut worst = 0.0f64;
+        for (i, &(lat, lon)) in row.iter().enumerate() {
+            let (la, lo) = f.latlon_from_en(e0 + i as f64 * ds, north);
+            let d_m = ((lat - la).to_radians() * 6.37e6)
+                .hypot((lon - lo).to_radians() * 6.37e6 * la.to_radians().cos());
+            worst = worst.max(d_m);
+        }
+        assert!(worst < 0.01, "{worst} m");
+        // anchors are exact, the last point included
+        assert_eq!(
+            row[n - 1],
+            f.latlon_from_en(e0 + (n - 1) as f64 * ds, north)
+        );
+        f.latlon_along_east(0.0, 1.0, 1, 0.0, &mut row);
+        assert_eq!(row.len(), 1);
+    }
 
     #[test]
     fn local_frame_round_trip_and_scale() {

@@ -45,6 +45,9 @@ impl CsvRecorder {
 }
 
 impl Recorder for CsvRecorder {
+    fn wants_geometry(&self) -> bool {
+        false
+    }
     fn set_time(&mut self, t_s: f64) {
         self.rows.push((t_s, vec![f64::NAN; self.columns.len()]));
     }

@@ -102,6 +102,9 @@ impl MemoryRecorder {
 }
 
 impl Recorder for MemoryRecorder {
+    fn wants_geometry(&self) -> bool {
+        false
+    }
     fn set_time(&mut self, t_s: f64) {
         self.t_s = t_s;
         self.cursor = 0;

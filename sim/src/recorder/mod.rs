@@ -84,6 +84,12 @@ pub trait Recorder {
     /// A discrete event (fault, mode change, limit exceedance) at the current time, with its
     /// level ([`crate::events`]).
     fn event(&mut self, _path: &str, _level: Level, _text: &str) {}
+    /// Whether this recorder shows static display geometry (terrain mesh, wake slices, route
+    /// lines). Recorders that keep only series (memory, CSV) say no, so a run that records
+    /// nothing does not build the display data.
+    fn wants_geometry(&self) -> bool {
+        true
+    }
     /// Static geometry, logged once.
     fn static_mesh(&mut self, _path: &str, _mesh: &Mesh) {}
     fn static_line_strip(&mut self, _path: &str, _points_enu_m: &[[f64; 3]], _color_rgba: [u8; 4]) {
@@ -123,6 +129,9 @@ pub struct MultiRecorder<'a> {
 }
 
 impl Recorder for MultiRecorder<'_> {
+    fn wants_geometry(&self) -> bool {
+        self.sinks.iter().any(|s| s.wants_geometry())
+    }
     fn set_time(&mut self, t_s: f64) {
         self.sinks.iter_mut().for_each(|s| s.set_time(t_s));
     }
@@ -177,6 +186,9 @@ impl Recorder for MultiRecorder<'_> {
 #[derive(Debug, Default)]
 pub struct NullRecorder;
 impl Recorder for NullRecorder {
+    fn wants_geometry(&self) -> bool {
+        false
+    }
     fn set_time(&mut self, _t_s: f64) {}
     fn scalar(&mut self, _path: &str, _value: f64) {}
 }

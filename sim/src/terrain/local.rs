@@ -111,10 +111,12 @@ impl LocalTerrain {
             .par_chunks_mut(nx)
             .zip(classes.par_chunks_mut(nx))
             .enumerate()
-            .for_each(|(r, (row, class_row))| {
+            .for_each_init(Vec::new, |latlon, (r, (row, class_row))| {
                 let north = n0 + r as f64 * spacing_m;
-                for (c, (h, k)) in row.iter_mut().zip(class_row.iter_mut()).enumerate() {
-                    let (lat, lon) = frame.latlon_from_en(e0 + c as f64 * spacing_m, north);
+                frame.latlon_along_east(e0, spacing_m, nx, north, latlon);
+                for ((h, k), &(lat, lon)) in
+                    row.iter_mut().zip(class_row.iter_mut()).zip(latlon.iter())
+                {
                     if let Some((v, i)) = terrain.sample(lat, lon) {
                         *h = v as f32;
                         *k = class_of_source[i];

@@ -372,10 +372,13 @@ impl Terrain {
                 ),
             });
         }
-        let sources = paths
-            .iter()
-            .map(|p| Source::load(p, opts))
-            .collect::<Result<Vec<_>, _>>()?;
+        // Decoding a DEM is most of a terrain scene's start-up: the files in parallel, kept in
+        // the given order (the first bad file in that order is the one reported).
+        let loaded: Vec<Result<Source, TerrainError>> = {
+            use rayon::prelude::*;
+            paths.par_iter().map(|p| Source::load(p, opts)).collect()
+        };
+        let sources = loaded.into_iter().collect::<Result<Vec<_>, _>>()?;
         Ok(Self::from_sources(sources))
     }
 

@@ -768,6 +768,9 @@ impl Simulation for FixedWingSim {
     }
 
     fn record_static(&self, rec: &mut dyn Recorder) {
+        if !rec.wants_geometry() {
+            return;
+        }
         if let Some(mesh) = self.terrain.display_mesh(60_000) {
             rec.static_mesh("world/terrain", &mesh);
         }

@@ -552,6 +552,9 @@ impl Simulation for LiftCruiseSim {
         out
     }
     fn record_static(&self, rec: &mut dyn Recorder) {
+        if !rec.wants_geometry() {
+            return;
+        }
         let boxes: Vec<BoxShape> = self
             .buildings
             .iter()

@@ -1014,7 +1014,7 @@ impl Simulation for HybridSim {
         self.log.take_events()
     }
     fn record_static(&self, rec: &mut dyn Recorder) {
-        if self.quiet {
+        if self.quiet || !rec.wants_geometry() {
             return;
         }
         let (e, n) = self.frame.en_from_latlon(self.lat, self.lon);

@@ -17,6 +17,9 @@ fn enu(sim: &QuadrotorSim, lat_rad: f64, lon_rad: f64, alt_m: f64) -> [f64; 3] {
 }
 
 pub(super) fn record_static(sim: &QuadrotorSim, rec: &mut dyn Recorder) {
+    if !rec.wants_geometry() {
+        return;
+    }
     if let Some(mesh) = sim.terrain.display_mesh(60_000) {
         rec.static_mesh("world/terrain", &mesh);
     }
