@@ -6,7 +6,7 @@
 use crate::plan::named_point_en;
 use egui::{Color32, RichText, Ui};
 use voltwake_sim::frames::LocalFrame;
-use voltwake_sim::mission::quadrotor_trip::{gc_bearing_rad, gc_destination};
+use voltwake_sim::frames::sphere;
 use voltwake_sim::scenario::Scene;
 
 /// A labelled point of the mission.
@@ -217,7 +217,9 @@ fn hybrid_legs(
                         .map(|(_, c)| c + std::f64::consts::PI)
                 })
             })
-            .or_else(|| target.map(|t| gc_bearing_rad(la, lo, t.0.to_radians(), t.1.to_radians())));
+            .or_else(|| {
+                target.map(|t| sphere::bearing_rad(la, lo, t.0.to_radians(), t.1.to_radians()))
+            });
         if let Some(c) = course {
             courses.push((s.name.clone(), c));
         }
@@ -229,7 +231,7 @@ fn hybrid_legs(
         });
         let next = match (dist_m, course, target) {
             (Some(d), Some(c), _) => {
-                let (a, b) = gc_destination(la, lo, c, d);
+                let (a, b) = sphere::destination(la, lo, c, d);
                 Some((a.to_degrees(), b.to_degrees()))
             }
             (None, _, Some(t)) => Some(t),
@@ -240,11 +242,11 @@ fn hybrid_legs(
                 // A great circle, drawn as short chords.
                 let (a0, b0) = (la, lo);
                 let (a1, b1) = (p.0.to_radians(), p.1.to_radians());
-                let total = voltwake_sim::mission::quadrotor_trip::gc_distance_m(a0, b0, a1, b1);
-                let c = gc_bearing_rad(a0, b0, a1, b1);
+                let total = sphere::distance_m(a0, b0, a1, b1);
+                let c = sphere::bearing_rad(a0, b0, a1, b1);
                 let n = ((total / 20_000.0).ceil() as usize).clamp(1, 200);
                 for k in 1..=n {
-                    let (x, y) = gc_destination(a0, b0, c, total * k as f64 / n as f64);
+                    let (x, y) = sphere::destination(a0, b0, c, total * k as f64 / n as f64);
                     line.push(en((x.to_degrees(), y.to_degrees())));
                 }
                 if let Some(t) = &s.to

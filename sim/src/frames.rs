@@ -167,6 +167,72 @@ pub fn geodesic_direct(
     (lat2, lon2)
 }
 
+/// ENU components (east, north, up) of a NED vector.
+pub fn enu_from_ned(v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(v.y, v.x, -v.z)
+}
+
+/// Navigation on the sphere of mean radius (IUGG R1): fast, and what the point-mass vehicles
+/// (quadrotor trip, hybrid mission) fly on. The WGS-84 geodesics are
+/// [`geodesic_inverse`] / [`geodesic_direct`].
+pub mod sphere {
+    /// Mean Earth radius (IUGG R1), m.
+    pub const EARTH_MEAN_RADIUS_M: f64 = 6_371_008.8;
+
+    /// Great-circle (haversine) distance, m. Angles in radians.
+    pub fn distance_m(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
+        let a = ((lat2 - lat1) / 2.0).sin().powi(2)
+            + lat1.cos() * lat2.cos() * ((lon2 - lon1) / 2.0).sin().powi(2);
+        2.0 * EARTH_MEAN_RADIUS_M * a.sqrt().min(1.0).asin()
+    }
+
+    /// Initial great-circle bearing from point 1 to point 2, rad clockwise from north.
+    pub fn bearing_rad(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
+        let dlon = lon2 - lon1;
+        let y = dlon.sin() * lat2.cos();
+        let x = lat1.cos() * lat2.sin() - lat1.sin() * lat2.cos() * dlon.cos();
+        y.atan2(x)
+    }
+
+    /// Point at `dist_m` along the great circle from (lat, lon) with initial `bearing_rad`
+    /// (radians in and out; the longitude is not wrapped).
+    pub fn destination(lat: f64, lon: f64, bearing_rad: f64, dist_m: f64) -> (f64, f64) {
+        let d = dist_m / EARTH_MEAN_RADIUS_M;
+        let lat2 = (lat.sin() * d.cos() + lat.cos() * d.sin() * bearing_rad.cos()).asin();
+        let lon2 =
+            lon + (bearing_rad.sin() * d.sin() * lat.cos()).atan2(d.cos() - lat.sin() * lat2.sin());
+        (lat2, lon2)
+    }
+
+    /// [`distance_m`] and the initial true course in degrees [0, 360), from degrees.
+    pub fn inverse_deg(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> (f64, f64) {
+        let (a, b, c, d) = (
+            lat1.to_radians(),
+            lon1.to_radians(),
+            lat2.to_radians(),
+            lon2.to_radians(),
+        );
+        (
+            distance_m(a, b, c, d),
+            bearing_rad(a, b, c, d).to_degrees().rem_euclid(360.0),
+        )
+    }
+
+    /// [`destination`] in degrees, the longitude wrapped to [−180, 180).
+    pub fn direct_deg(lat: f64, lon: f64, course_deg: f64, dist_m: f64) -> (f64, f64) {
+        let (la, lo) = destination(
+            lat.to_radians(),
+            lon.to_radians(),
+            course_deg.to_radians(),
+            dist_m,
+        );
+        (
+            la.to_degrees(),
+            (lo.to_degrees() + 540.0).rem_euclid(360.0) - 180.0,
+        )
+    }
+}
+
 /// Wrap an angle to (−π, π].
 pub fn wrap_pi(angle_rad: f64) -> f64 {
     let mut a = angle_rad.rem_euclid(std::f64::consts::TAU);

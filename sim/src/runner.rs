@@ -104,7 +104,9 @@ pub trait Simulation: Send {
     fn take_events(&mut self) -> Vec<Event> {
         Vec::new()
     }
-    /// Metrics of the finished run, from the recorded series; a JSON object.
+    /// Metrics of the finished run, a JSON object: the common keys from the vehicle's
+    /// [`crate::metrics::FlightLog`] (accumulated at the step, `docs/metrics.md`) and the class's
+    /// own beside them; `series` holds the recorded outputs for what needs them.
     fn metrics(
         &self,
         series: &MemoryRecorder,

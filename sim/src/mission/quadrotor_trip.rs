@@ -13,35 +13,9 @@
 pub mod plot;
 pub mod study;
 
+use crate::frames::sphere;
 use crate::scenario::multirotor::MissionProfile;
 use crate::units::G0_MPS2;
-
-/// Mean Earth radius (IUGG R1), m: the sphere of the point-mass dynamics and the navigation.
-pub const EARTH_RADIUS_M: f64 = 6_371_008.8;
-
-/// Great-circle (haversine) distance on the sphere, m. Angles in radians.
-pub fn gc_distance_m(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
-    let a = ((lat2 - lat1) / 2.0).sin().powi(2)
-        + lat1.cos() * lat2.cos() * ((lon2 - lon1) / 2.0).sin().powi(2);
-    2.0 * EARTH_RADIUS_M * a.sqrt().min(1.0).asin()
-}
-
-/// Initial great-circle bearing from point 1 to point 2, rad clockwise from north.
-pub fn gc_bearing_rad(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
-    let dlon = lon2 - lon1;
-    let y = dlon.sin() * lat2.cos();
-    let x = lat1.cos() * lat2.sin() - lat1.sin() * lat2.cos() * dlon.cos();
-    y.atan2(x)
-}
-
-/// Point at `dist_m` along the great circle from (lat, lon) with initial `bearing_rad`.
-pub fn gc_destination(lat: f64, lon: f64, bearing_rad: f64, dist_m: f64) -> (f64, f64) {
-    let d = dist_m / EARTH_RADIUS_M;
-    let lat2 = (lat.sin() * d.cos() + lat.cos() * d.sin() * bearing_rad.cos()).asin();
-    let lon2 =
-        lon + (bearing_rad.sin() * d.sin() * lat.cos()).atan2(d.cos() - lat.sin() * lat2.sin());
-    (lat2, lon2)
-}
 
 /// The six mission phases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -149,7 +123,7 @@ impl TripPlan {
             })
         };
         let p = &profile;
-        let distance_m = gc_distance_m(from.lat_rad, from.lon_rad, to.lat_rad, to.lon_rad);
+        let distance_m = sphere::distance_m(from.lat_rad, from.lon_rad, to.lat_rad, to.lon_rad);
         let h_top0 = from.elevation_msl_m + p.vertical_height_agl_m;
         let h_gate = to.elevation_msl_m + p.approach_start_agl_m;
         if cruise_alt_msl_m < h_top0 || cruise_alt_msl_m < h_gate {
@@ -230,7 +204,7 @@ impl TripPlan {
 
     /// Planned path as (lat, lon, alt MSL) points, for display.
     pub fn planned_points(&self, n: usize) -> Vec<(f64, f64, f64)> {
-        let brg = gc_bearing_rad(
+        let brg = sphere::bearing_rad(
             self.from.lat_rad,
             self.from.lon_rad,
             self.to.lat_rad,
@@ -243,7 +217,7 @@ impl TripPlan {
         )];
         for k in 0..=n {
             let s = self.distance_m * k as f64 / n as f64;
-            let (lat, lon) = gc_destination(self.from.lat_rad, self.from.lon_rad, brg, s);
+            let (lat, lon) = sphere::destination(self.from.lat_rad, self.from.lon_rad, brg, s);
             out.push((lat, lon, self.path_at(s).0));
         }
         out.push((self.to.lat_rad, self.to.lon_rad, self.to.elevation_msl_m));
@@ -320,7 +294,7 @@ const MAX_ACCEL_G: f64 = 0.5;
 
 impl TripGuidance {
     pub fn new(plan: TripPlan) -> Self {
-        let heading_rad = gc_bearing_rad(
+        let heading_rad = sphere::bearing_rad(
             plan.from.lat_rad,
             plan.from.lon_rad,
             plan.to.lat_rad,
@@ -358,8 +332,8 @@ impl TripGuidance {
 
     /// Horizontal position-hold acceleration over a pad (east, north), m/s².
     fn hold(k: &Kinematics, pad: &Vertiport) -> (f64, f64) {
-        let de = (k.lon_rad - pad.lon_rad) * EARTH_RADIUS_M * k.lat_rad.cos();
-        let dn = (k.lat_rad - pad.lat_rad) * EARTH_RADIUS_M;
+        let de = (k.lon_rad - pad.lon_rad) * sphere::EARTH_MEAN_RADIUS_M * k.lat_rad.cos();
+        let dn = (k.lat_rad - pad.lat_rad) * sphere::EARTH_MEAN_RADIUS_M;
         (
             -HOLD_KP * de - HOLD_KD * k.vel_enu_mps[0],
             -HOLD_KP * dn - HOLD_KD * k.vel_enu_mps[1],
@@ -375,7 +349,7 @@ impl TripGuidance {
         wind_enu_mps: [f64; 3],
     ) -> GuidanceCommand {
         let plan = &self.plan;
-        let to_go_m = gc_distance_m(k.lat_rad, k.lon_rad, plan.to.lat_rad, plan.to.lon_rad);
+        let to_go_m = sphere::distance_m(k.lat_rad, k.lon_rad, plan.to.lat_rad, plan.to.lon_rad);
         let s_m = plan.distance_m - to_go_m;
         let mut entered = None;
         let a_v = self.vertical_accel();
@@ -428,7 +402,7 @@ impl TripGuidance {
             phase => {
                 if to_go_m > 1.0 {
                     self.heading_rad =
-                        gc_bearing_rad(k.lat_rad, k.lon_rad, plan.to.lat_rad, plan.to.lon_rad);
+                        sphere::bearing_rad(k.lat_rad, k.lon_rad, plan.to.lat_rad, plan.to.lon_rad);
                 }
                 let (h_ref, gamma, _) = plan.path_at(s_m);
                 let (sp, cp) = self.heading_rad.sin_cos();
@@ -503,7 +477,7 @@ mod tests {
     #[test]
     fn great_circle_vs_geodesic() {
         let (a, b) = ((37.51194f64, -122.24944f64), (37.98972f64, -122.05694f64));
-        let d = gc_distance_m(
+        let d = sphere::distance_m(
             a.0.to_radians(),
             a.1.to_radians(),
             b.0.to_radians(),
@@ -511,7 +485,7 @@ mod tests {
         );
         let (g, brg) = crate::frames::geodesic_inverse(a.0, a.1, b.0, b.1);
         assert!((d - g).abs() < 0.005 * g, "{d} {g}");
-        let gb = gc_bearing_rad(
+        let gb = sphere::bearing_rad(
             a.0.to_radians(),
             a.1.to_radians(),
             b.0.to_radians(),
@@ -520,7 +494,8 @@ mod tests {
         .to_degrees();
         assert!((gb.rem_euclid(360.0) - brg).abs() < 0.5, "{gb} {brg}");
         // destination point round trip
-        let (lat, lon) = gc_destination(a.0.to_radians(), a.1.to_radians(), gb.to_radians(), d);
+        let (lat, lon) =
+            sphere::destination(a.0.to_radians(), a.1.to_radians(), gb.to_radians(), d);
         assert!((lat.to_degrees() - b.0).abs() < 1e-9 && (lon.to_degrees() - b.1).abs() < 1e-9);
     }
 

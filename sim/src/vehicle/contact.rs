@@ -22,6 +22,7 @@
 //! keeps millimetres within ±10 km). A cheap proximity test skips the pipeline when nothing is
 //! within a few metres.
 
+use crate::frames::enu_from_ned;
 use crate::rigid_body::{RigidBodyState, Wrench};
 use nalgebra::Vector3;
 use rapier3d::parry::math::{Pose, Rot3, Vector};
@@ -217,11 +218,6 @@ fn vec_f32(v: &Vector3<f64>) -> Vector {
 
 fn vec_f64(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x as f64, v.y as f64, v.z as f64)
-}
-
-/// ENU position of a NED vector.
-pub fn enu_from_ned(v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(v.y, v.x, -v.z)
 }
 
 const AIRCRAFT_GROUP: Group = Group::GROUP_1;

@@ -24,10 +24,9 @@ use crate::airframe::multirotor::{MultirotorAero, PowerBreakdown};
 use crate::atmosphere::Atmosphere;
 use crate::events::{Event, Level};
 use crate::frames::LocalFrame;
+use crate::frames::sphere::EARTH_MEAN_RADIUS_M as EARTH_RADIUS_M;
 use crate::metrics::{FlightLog, StepSample, TempChannel};
-use crate::mission::quadrotor_trip::{
-    EARTH_RADIUS_M, Phase, PhaseAirspeeds, TripGuidance, TripPlan, Vertiport,
-};
+use crate::mission::quadrotor_trip::{Phase, PhaseAirspeeds, TripGuidance, TripPlan, Vertiport};
 use crate::powertrain::battery::BatteryModel;
 use crate::powertrain::battery_ecm::{CellParams, EcmBattery, PackParams};
 use crate::powertrain::electrochem::{self, ElectrochemPack};
@@ -425,7 +424,7 @@ impl QuadrotorSim {
             return (h, true);
         }
         let plan = self.plan();
-        let to_go = crate::mission::quadrotor_trip::gc_distance_m(
+        let to_go = crate::frames::sphere::distance_m(
             x.lat_rad,
             x.lon_rad,
             plan.to.lat_rad,

@@ -5,6 +5,7 @@ use super::BuildError;
 use super::asset::{BatterySpec, HybridAircraftAsset, invalid};
 use super::flight::{Airframe, Condition, FlightPower, required_power, wind_triangle};
 use crate::atmosphere::Atmosphere;
+use crate::frames::sphere;
 use crate::metrics::{FlightLog, StepSample};
 use crate::powertrain::battery::BatteryModel;
 use crate::powertrain::engine::FuelKind;
@@ -18,33 +19,6 @@ use crate::scenario::hybrid::{HybridMission, HybridSegmentKind};
 use crate::scenario::{BatteryInit, LoadedScene};
 use crate::time::Clock;
 use serde_json::{Map, Value, json};
-
-/// Mean Earth radius (IUGG R1), m: navigation here is on the sphere (fast, and the flown distance
-/// is the integral of the ground speed, independent of the Earth model).
-const R_EARTH_M: f64 = 6_371_008.8;
-
-/// Great-circle distance (m) and initial true course (deg) from point 1 to point 2.
-fn sphere_inverse(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> (f64, f64) {
-    let (p1, p2) = (lat1.to_radians(), lat2.to_radians());
-    let dl = (lon2 - lon1).to_radians();
-    let h = ((p2 - p1) * 0.5).sin().powi(2) + p1.cos() * p2.cos() * (dl * 0.5).sin().powi(2);
-    let d = 2.0 * R_EARTH_M * h.sqrt().min(1.0).asin();
-    let y = dl.sin() * p2.cos();
-    let x = p1.cos() * p2.sin() - p1.sin() * p2.cos() * dl.cos();
-    (d, y.atan2(x).to_degrees().rem_euclid(360.0))
-}
-
-/// Point reached along a great circle from (lat, lon) with an initial course and a distance.
-fn sphere_direct(lat: f64, lon: f64, course_deg: f64, dist_m: f64) -> (f64, f64) {
-    let (p1, l1, t) = (lat.to_radians(), lon.to_radians(), course_deg.to_radians());
-    let d = dist_m / R_EARTH_M;
-    let p2 = (p1.sin() * d.cos() + p1.cos() * d.sin() * t.cos()).asin();
-    let l2 = l1 + (t.sin() * d.sin() * p1.cos()).atan2(d.cos() - p1.sin() * p2.sin());
-    (
-        p2.to_degrees(),
-        (l2.to_degrees() + 540.0).rem_euclid(360.0) - 180.0,
-    )
-}
 
 /// Makes the battery model an asset names (scaled to its pack), at the scene's initial state.
 pub type BatteryFactory =
@@ -544,7 +518,7 @@ impl HybridSim {
         match &seg.course {
             Course::Fixed(c) => *c,
             Course::To { lat, lon } => {
-                let (d, b) = sphere_inverse(self.lat, self.lon, *lat, *lon);
+                let (d, b) = sphere::inverse_deg(self.lat, self.lon, *lat, *lon);
                 if d < 1.0 { self.last.course_deg } else { b }
             }
             Course::Reciprocal(j) => crate::frames::wrap_360(self.stats[*j].end_course_deg + 180.0),
@@ -580,7 +554,7 @@ impl HybridSim {
         if seg.end_at_target
             && let Course::To { lat, lon } = seg.course
         {
-            let (d, _) = sphere_inverse(self.lat, self.lon, lat, lon);
+            let (d, _) = sphere::inverse_deg(self.lat, self.lon, lat, lon);
             if self.t_seg_s > 0.0 && d <= 0.5 * gs * dt + 1e-3 {
                 return true;
             }
@@ -839,7 +813,7 @@ impl HybridSim {
         self.alt_m += rate * dt;
         let step_m = gs * dt;
         if step_m > 0.0 {
-            let (la, lo) = sphere_direct(self.lat, self.lon, course, step_m);
+            let (la, lo) = sphere::direct_deg(self.lat, self.lon, course, step_m);
             self.lat = la;
             self.lon = lo;
         }

@@ -34,12 +34,13 @@ use crate::control::attainable::{AxisAuthority, moment_authority};
 use crate::control::fcs::{Fcs, FcsInput, FcsOutput};
 use crate::control::mixer::{ControlAllocator, FixedMixer, RotorEffect, Thrusts, effectiveness};
 use crate::events::Level;
+use crate::frames::enu_from_ned;
 use crate::integrate::{Integrator, step_rigid_body};
 use crate::metrics::{FlightLog, StepSample, TempChannel};
 use crate::rigid_body::{MassProperties, RigidBodyState, Wrench};
 use crate::runner::Outcome;
 use crate::scenario::evtol::{FaultBasis, FaultStrategy};
-use crate::vehicle::contact::{ContactResult, ContactWorld, enu_from_ned};
+use crate::vehicle::contact::{ContactResult, ContactWorld};
 use nalgebra::{Vector3, Vector4};
 
 /// Ticks between refreshes of the rotors' thrust/torque linearisation (≈ 54 ms; the FCS

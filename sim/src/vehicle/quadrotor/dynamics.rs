@@ -11,8 +11,8 @@
 //! The transport terms make inertial motion exact: with no thrust or drag the specific energy
 //! ½|v|² − g0·R²/(R+h) is conserved (a test checks it).
 
+use crate::frames::sphere::EARTH_MEAN_RADIUS_M as EARTH_RADIUS_M;
 use crate::integrate::rk4_array;
-use crate::mission::quadrotor_trip::EARTH_RADIUS_M;
 use crate::units::G0_MPS2;
 
 /// The six states.

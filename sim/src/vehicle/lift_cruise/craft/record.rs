@@ -2,8 +2,8 @@
 
 use super::Craft;
 use crate::airframe::lift_cruise::{LiftCruiseAirframe, N_ROTORS};
+use crate::frames::enu_from_ned;
 use crate::recorder::Recorder;
-use crate::vehicle::contact::enu_from_ned;
 use nalgebra::{Vector3, Vector4};
 
 impl Craft {
