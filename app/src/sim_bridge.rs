@@ -86,18 +86,6 @@ impl Recorder for RerunSinks {
     }
 }
 
-/// A deterministic recording id (scene name and content), so re-runs of the same scene
-/// replace each other in the viewer instead of piling up.
-pub fn recording_id(scene: &LoadedScene) -> String {
-    use std::hash::{Hash, Hasher};
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    scene.scene.name.hash(&mut h);
-    crate::state::scene_to_toml(&scene.scene)
-        .unwrap_or_default()
-        .hash(&mut h);
-    voltwake_sim::recorder::recording_id(&scene.scene.name, h.finish())
-}
-
 /// Where a run's recording goes, as set up before the run starts.
 #[derive(Default)]
 pub struct RecorderSetup {
@@ -195,7 +183,8 @@ pub fn recorder_for(scene: &LoadedScene, opts: &RunOptions) -> RecorderSetup {
     #[cfg(feature = "rerun")]
     {
         use voltwake_sim::recorder::rerun_rec::{RerunRecorder, RerunSink};
-        let id = recording_id(scene);
+        // the same id as `voltwake run` gives the same scene
+        let id = voltwake_sim::recorder::scene_recording_id(&scene.scene);
         let mut sinks = Vec::new();
         let mut files = Vec::new();
         if let Some(p) = &opts.save_rrd {

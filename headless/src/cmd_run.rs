@@ -46,15 +46,6 @@ pub fn load_with_overrides(scene: &Path, set: &[String]) -> Result<LoadedScene> 
     Ok(apply_overrides(scene, &overrides)?)
 }
 
-/// A deterministic recording id for a scene and its overrides.
-pub fn recording_id(loaded: &LoadedScene, set: &[String]) -> String {
-    use std::hash::{Hash, Hasher};
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    loaded.scene.name.hash(&mut h);
-    set.hash(&mut h);
-    voltwake_sim::recorder::recording_id(&loaded.scene.name, h.finish())
-}
-
 fn viewer_available() -> bool {
     let display =
         std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
@@ -115,8 +106,11 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
     }
     let mut rerun = match &sink {
         Some(s) => Some({
-            let r = RerunRecorder::new(s, &recording_id(&loaded, &args.set))
-                .context("cannot open the Rerun recording")?;
+            let r = RerunRecorder::new(
+                s,
+                &voltwake_sim::recorder::scene_recording_id(&loaded.scene),
+            )
+            .context("cannot open the Rerun recording")?;
             r.send_recording_name(&loaded.scene.name)
                 .context("cannot write the recording's name")?;
             r

@@ -81,9 +81,45 @@ pub fn wind_triangle(
     Some((heading, gs, wca))
 }
 
+/// [`wind_triangle`] in navigation units: ground speed (m/s) and wind-correction angle (deg,
+/// positive to the right) for a true course (deg) in a wind blowing from `wind_from_deg` at
+/// `wind_speed_mps`; `None` when the wind is too strong for the course or leaves no progress
+/// along it.
+pub fn wind_triangle_deg(
+    tas_mps: f64,
+    course_deg: f64,
+    wind_from_deg: f64,
+    wind_speed_mps: f64,
+) -> Option<(f64, f64)> {
+    let from = wind_from_deg.to_radians();
+    // the wind blows towards `from + 180°`
+    let wind_ned = Vector3::new(
+        -wind_speed_mps * from.cos(),
+        -wind_speed_mps * from.sin(),
+        0.0,
+    );
+    let (_, gs, wca) = wind_triangle(course_deg.to_radians(), tas_mps, &wind_ned)?;
+    (gs > 0.0).then_some((gs, wca.to_degrees()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wind_triangle_in_degrees_closed_forms() {
+        // pure headwind: GS = TAS − W
+        let (gs, wca) = wind_triangle_deg(50.0, 90.0, 90.0, 10.0).unwrap();
+        assert!((gs - 40.0).abs() < 1e-9 && wca.abs() < 1e-9);
+        // pure crosswind from the right (course 0, wind from 90): WCA = asin(W/TAS) to the right,
+        // GS = sqrt(TAS² − W²)
+        let (gs, wca) = wind_triangle_deg(50.0, 0.0, 90.0, 30.0).unwrap();
+        assert!((gs - 40.0).abs() < 1e-9);
+        assert!((wca - (30.0f64 / 50.0).asin().to_degrees()).abs() < 1e-9);
+        // too strong a crosswind, and a headwind stronger than the airspeed
+        assert!(wind_triangle_deg(20.0, 0.0, 90.0, 25.0).is_none());
+        assert!(wind_triangle_deg(20.0, 0.0, 0.0, 25.0).is_none());
+    }
 
     #[test]
     fn wind_from_north_blows_south() {

@@ -35,8 +35,45 @@ pub fn recording_id(scene_name: &str, hash: u64) -> String {
     format!("voltwake-{name}-{hash:016x}")
 }
 
+/// The recording id of a scene as flown (its `--set` overrides applied): a hash of the whole
+/// scene, so the CLI and the editor give the same scene the same id (re-runs replace each other
+/// in the viewer) and any change gives another. FNV-1a 64 over the scene's TOML: stable across
+/// builds and platforms, unlike the standard library's hasher.
+pub fn scene_recording_id(scene: &crate::scenario::Scene) -> String {
+    let text = toml::to_string(scene).unwrap_or_else(|_| scene.name.clone());
+    recording_id(&scene.name, fnv1a_64(text.as_bytes()))
+}
+
+/// FNV-1a, 64 bits (Fowler–Noll–Vo; offset basis 0xcbf29ce484222325, prime 0x100000001b3).
+fn fnv1a_64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn fnv1a_matches_the_published_test_vectors() {
+        // the reference implementation's vectors (Noll, "FNV hash", test suite)
+        assert_eq!(super::fnv1a_64(b""), 0xcbf29ce484222325);
+        assert_eq!(super::fnv1a_64(b"a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(super::fnv1a_64(b"foobar"), 0x85944171f73967e8);
+    }
+
+    #[test]
+    fn scene_recording_id_follows_the_scene_content() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/kvny_ktoa.toml");
+        let a = crate::scenario::load_scene(&path).unwrap().scene;
+        let id = super::scene_recording_id(&a);
+        assert_eq!(id, super::scene_recording_id(&a.clone()));
+        assert!(id.starts_with("voltwake-KVNY_to_KTOA_commute-"), "{id}");
+        let mut b = a.clone();
+        b.atmosphere.isa_delta_c += 1.0;
+        assert_ne!(id, super::scene_recording_id(&b));
+    }
+
     #[test]
     fn recording_id_is_short_whatever_the_name() {
         let long = "é".repeat(1_000_000);

@@ -40,29 +40,6 @@ impl Airframe {
     }
 }
 
-/// Wind triangle: ground speed and wind-correction angle for a true course.
-/// `wind_from_deg` is where the wind blows from. Returns None when the wind is too strong
-/// (crosswind ≥ TAS or no progress along the course).
-pub fn wind_triangle(
-    tas_mps: f64,
-    course_deg: f64,
-    wind_from_deg: f64,
-    wind_speed_mps: f64,
-) -> Option<(f64, f64)> {
-    if wind_speed_mps == 0.0 {
-        return Some((tas_mps, 0.0));
-    }
-    let rel = (wind_from_deg - course_deg).to_radians();
-    let head = wind_speed_mps * rel.cos();
-    let cross = wind_speed_mps * rel.sin();
-    if cross.abs() >= tas_mps {
-        return None;
-    }
-    let wca = (cross / tas_mps).asin();
-    let gs = tas_mps * wca.cos() - head;
-    (gs > 0.0).then_some((gs, wca.to_degrees()))
-}
-
 /// Shaft power for a thrust shared by `n` propulsors at axial speed `v_axial`.
 fn propulsor_power(
     prop: &PropellerModel,
@@ -199,19 +176,6 @@ pub fn required_power(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wind_triangle_closed_forms() {
-        // pure headwind: GS = TAS − W
-        let (gs, wca) = wind_triangle(50.0, 90.0, 90.0, 10.0).unwrap();
-        assert!((gs - 40.0).abs() < 1e-9 && wca.abs() < 1e-9);
-        // pure crosswind from the right (course 0, wind from 90): WCA = asin(W/TAS) to the right,
-        // GS = sqrt(TAS² − W²)
-        let (gs, wca) = wind_triangle(50.0, 0.0, 90.0, 30.0).unwrap();
-        assert!((gs - 40.0).abs() < 1e-9);
-        assert!((wca - (30.0f64 / 50.0).asin().to_degrees()).abs() < 1e-9);
-        assert!(wind_triangle(20.0, 0.0, 90.0, 25.0).is_none());
-    }
 
     #[test]
     fn level_flight_at_best_lift_to_drag() {

@@ -3,7 +3,7 @@
 
 use super::BuildError;
 use super::asset::{BatterySpec, HybridAircraftAsset, invalid};
-use super::flight::{Airframe, Condition, FlightPower, required_power, wind_triangle};
+use super::flight::{Airframe, Condition, FlightPower, required_power};
 use crate::atmosphere::Atmosphere;
 use crate::frames::sphere;
 use crate::metrics::{FlightLog, StepSample};
@@ -18,6 +18,7 @@ use crate::runner::{Outcome, Simulation, Step};
 use crate::scenario::hybrid::{HybridMission, HybridSegmentKind};
 use crate::scenario::{BatteryInit, LoadedScene};
 use crate::time::Clock;
+use crate::wind::wind_triangle_deg;
 use serde_json::{Map, Value, json};
 
 /// Makes the battery model an asset names (scaled to its pack), at the scene's initial state.
@@ -641,7 +642,7 @@ impl HybridSim {
         } else if seg.kind == HybridSegmentKind::Transition {
             (tas, 0.0)
         } else {
-            match wind_triangle(tas, course, seg.wind_from_deg, seg.wind_speed_mps) {
+            match wind_triangle_deg(tas, course, seg.wind_from_deg, seg.wind_speed_mps) {
                 Some(x) => x,
                 None => {
                     return Step::End(Outcome::Diverged {
