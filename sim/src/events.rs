@@ -59,15 +59,6 @@ impl EventLog {
         v.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
         v
     }
-
-    /// Move the pending events into `out` (for simulations that gather several logs).
-    pub fn drain_into(&mut self, out: &mut Vec<Event>) {
-        out.append(&mut self.pending);
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.pending.is_empty()
-    }
 }
 
 #[cfg(test)]

@@ -29,19 +29,10 @@
 //! same bits with AVX-512, AVX2 or scalar collision (lane-wise, same operation order), so
 //! the weak near-edge signal is not a flaky one. About 17 s of CPU (2 threads).
 
-use std::sync::atomic::AtomicBool;
-use voltwake_sim::lbm::BakeProgress;
-use voltwake_sim::lbm::bake::{BakeConfig, plan_bake, run_bake};
+mod lbm_support;
 
-fn scene() -> voltwake_sim::scenario::Scene {
-    let text = include_str!("../../scenes/vertiport_building.toml");
-    voltwake_sim::scenario::load_scene_str(
-        text,
-        std::path::Path::new("scenes/vertiport_building.toml"),
-    )
-    .unwrap()
-    .scene
-}
+use lbm_support::{scene, small_domain};
+use voltwake_sim::lbm::bake::plan_bake;
 
 #[test]
 fn reference_building_roof_reversal_near_the_windward_edge_and_wake_deficit() {
@@ -49,28 +40,10 @@ fn reference_building_roof_reversal_near_the_windward_edge_and_wake_deficit() {
     let b = &scene.buildings[0];
     assert_eq!((b.length_m, b.width_m, b.height_m), (40.0, 40.0, 30.0));
     let dx = LATTICE_SPACING_M;
-    let mut c = BakeConfig::new("vertiport", dx);
-    c.upstream_h = 1.5;
-    c.downstream_h = 3.0;
-    c.lateral_h = 1.25;
-    c.top_h = 2.2;
-    c.table_margin_h = 1.0;
-    c.table_top_h = 1.5;
-    c.transient_flow_throughs = 1.2;
-    c.sample_flow_throughs = 1.0;
-    c.u_lattice = 0.1;
+    let c = small_domain(dx, dx, 3.0);
     let plan = plan_bake(&scene, &c).unwrap();
-    let cancel = AtomicBool::new(false);
-    let mut cb = |_s: u64, _t: u64| {};
     let t0 = std::time::Instant::now();
-    let rep = run_bake(
-        &plan,
-        BakeProgress {
-            on_step: &mut cb,
-            cancel: &cancel,
-        },
-    )
-    .unwrap();
+    let rep = lbm_support::run(&plan);
     eprintln!(
         "lattice {:?}, {} steps, {:.1} s",
         plan.dims,

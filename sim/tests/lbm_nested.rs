@@ -17,51 +17,21 @@
 //!
 //! About 40 s of CPU (2 threads): the reference bake is most of it.
 
-use std::sync::atomic::AtomicBool;
+mod lbm_support;
+
+use lbm_support::{scene, small_domain};
 use voltwake_sim::airwake::AirwakeTable;
-use voltwake_sim::lbm::BakeProgress;
-use voltwake_sim::lbm::bake::{BakeConfig, BakeReport, plan_bake, run_bake};
+use voltwake_sim::lbm::bake::{BakeConfig, BakeReport, plan_bake};
 use voltwake_sim::lbm::nest::{NestConfig, NestTableSpec};
 
-fn scene() -> voltwake_sim::scenario::Scene {
-    let text = include_str!("../../scenes/vertiport_building.toml");
-    voltwake_sim::scenario::load_scene_str(
-        text,
-        std::path::Path::new("scenes/vertiport_building.toml"),
-    )
-    .unwrap()
-    .scene
-}
-
-/// The small domain of `lbm_building.rs` (1.5 H upstream, 2.5 H downstream, 1.25 H each side,
-/// 2.2 H high), lattice spacing `dx`, table at 2.5 m (or `dx` for the reference).
+/// The small domain of `lbm_building.rs` with 2.5 H downstream, lattice spacing `dx`, table at
+/// `table_spacing_m` (2.5 m, or `dx` for the reference).
 fn config(dx: f64, table_spacing_m: f64) -> BakeConfig {
-    let mut c = BakeConfig::new("vertiport", table_spacing_m);
-    c.lattice_spacing_m = Some(dx);
-    c.upstream_h = 1.5;
-    c.downstream_h = 2.5;
-    c.lateral_h = 1.25;
-    c.top_h = 2.2;
-    c.table_margin_h = 1.0;
-    c.table_top_h = 1.5;
-    c.transient_flow_throughs = 1.2;
-    c.sample_flow_throughs = 1.0;
-    c.u_lattice = 0.1;
-    c
+    small_domain(dx, table_spacing_m, 2.5)
 }
 
 fn bake(c: &BakeConfig) -> BakeReport {
-    let plan = plan_bake(&scene(), c).unwrap();
-    let cancel = AtomicBool::new(false);
-    let mut cb = |_s: u64, _t: u64| {};
-    run_bake(
-        &plan,
-        BakeProgress {
-            on_step: &mut cb,
-            cancel: &cancel,
-        },
-    )
-    .unwrap()
+    lbm_support::run(&plan_bake(&scene(), c).unwrap())
 }
 
 /// Root-mean-square difference of the mean along-wind velocity of two tables over the roof's
