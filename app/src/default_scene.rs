@@ -45,6 +45,7 @@ pub fn empty_scene() -> Scene {
             },
         ],
         waypoints: Vec::new(),
+        no_go: Vec::new(),
         route: None,
         buildings: Vec::new(),
         events: Vec::new(),

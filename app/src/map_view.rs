@@ -107,6 +107,8 @@ const WAYPOINT_R: f32 = 6.0;
 const ROUTE_COLOR: Color32 = Color32::from_rgb(255, 80, 200);
 const SELECT_COLOR: Color32 = Color32::from_rgb(255, 220, 40);
 const BAD_COLOR: Color32 = Color32::from_rgb(255, 40, 40);
+/// Outline of a no-go area.
+const NO_GO_COLOR: Color32 = Color32::from_rgb(230, 60, 30);
 
 impl MapView {
     pub fn to_screen(&self, rect: Rect, e: f64, n: f64) -> Pos2 {
@@ -277,6 +279,44 @@ impl MapView {
                     }
                 });
             }
+        }
+
+        // No-go areas (the planner keeps out of them): outline and name.
+        for z in &input.scene.no_go {
+            let pts: Vec<Pos2> = z
+                .points
+                .iter()
+                .map(|[lat, lon]| {
+                    let (e, n) = frame.en_from_latlon(*lat, *lon);
+                    self.to_screen(rect, e, n)
+                })
+                .collect();
+            if pts.len() < 3 {
+                continue;
+            }
+            let bb = Rect::from_points(&pts);
+            if !bb.intersects(rect.expand(50.0)) {
+                continue;
+            }
+            painter.add(Shape::closed_line(
+                pts.clone(),
+                Stroke::new(2.0, NO_GO_COLOR),
+            ));
+            let band = match (z.floor_ft, z.ceiling_ft) {
+                (None, None) => String::new(),
+                (f, c) => format!(
+                    " ({}–{} ft)",
+                    f.map_or("SFC".into(), |v| format!("{v:.0}")),
+                    c.map_or("UNL".into(), |v| format!("{v:.0}"))
+                ),
+            };
+            painter.text(
+                bb.center(),
+                egui::Align2::CENTER_CENTER,
+                format!("{}{band}", z.name),
+                egui::FontId::proportional(12.0),
+                NO_GO_COLOR,
+            );
         }
 
         // Planned route, per segment.

@@ -179,7 +179,7 @@ impl Document {
 
 /// Serialize a scene to TOML (schema v1).
 pub fn scene_to_toml(scene: &Scene) -> Result<String, String> {
-    toml::to_string_pretty(scene).map_err(|e| format!("cannot serialize the scene: {e}"))
+    scene.to_toml()
 }
 
 /// Validate a scene with the simulator's own checks (parse + range/consistency validation), as

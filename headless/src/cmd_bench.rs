@@ -41,6 +41,11 @@ pub struct BenchArgs {
     /// With --vs-jsbsim: the JSBSim model (c172p, or c172x with its autopilot systems).
     #[arg(long, default_value = "c172p", requires = "vs_jsbsim")]
     pub jsbsim_aircraft: String,
+    /// Time the route planner on KPOC → KWJF (scenes/kpoc_kwjf_direct.toml): planning (best of
+    /// `--repeat`), segment-cost evaluations per second, the full re-flight of the best route
+    /// (the in-run reference) and one reachability state.
+    #[arg(long)]
+    pub planner: bool,
 }
 
 const OTHER_CLASSES: [&str; 3] = [
@@ -121,6 +126,13 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
     }
     if args.vs_jsbsim {
         let out = vs_jsbsim::run(&scenes[0], args)?;
+        if let Some(p) = &args.json {
+            voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())?;
+        }
+        return Ok(out);
+    }
+    if args.planner {
+        let out = bench_planner(args.repeat.max(1))?;
         if let Some(p) = &args.json {
             voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())?;
         }
@@ -452,4 +464,113 @@ pub mod vs_jsbsim {
             },
         }))
     }
+}
+
+/// `bench --planner`: KPOC → KWJF planning against the full run of its best route.
+fn bench_planner(repeat: usize) -> Result<serde_json::Value> {
+    use voltwake_sim::planner::{PlanInputs, PlanOptions, plan};
+    let load0 = vs_jsbsim::load_1min();
+    let path = crate::scenes::scenes_dir().join("kpoc_kwjf_direct.toml");
+    let loaded = voltwake_sim::scenario::load_scene(&path)?;
+    let t_in = Instant::now();
+    let (inputs, climb) = PlanInputs::from_scene(&loaded, None, "KPOC", "KWJF")?;
+    let inputs_s = t_in.elapsed().as_secs_f64();
+    // the request is infeasible under the 30 % reserve (the best route lands near 23 %): time
+    // the search that returns routes
+    let opts = PlanOptions {
+        climb,
+        reserve_soc: 0.0,
+        ..PlanOptions::default()
+    };
+    let mut best: Option<voltwake_sim::planner::PlanResult> = None;
+    for _ in 0..repeat {
+        let r = plan(&inputs, &opts)?;
+        if best
+            .as_ref()
+            .is_none_or(|b| r.stats.total_s < b.stats.total_s)
+        {
+            best = Some(r);
+        }
+    }
+    let r = best.expect("repeat ≥ 1");
+    let dir = tempfile::tempdir()?;
+    let scene_path = dir.path().join("route_1.toml");
+    let scene = voltwake_sim::planner::scene_out::route_scene(
+        &loaded.scene,
+        &loaded.path,
+        &scene_path,
+        &r,
+        &r.routes[0],
+    );
+    voltwake_sim::assets::write_atomic(
+        &scene_path,
+        scene.to_toml().map_err(anyhow::Error::msg)?.as_bytes(),
+    )?;
+    let l = voltwake_sim::scenario::load_scene(&scene_path)?;
+    let t_fly = Instant::now();
+    let full = voltwake_sim::planner::scene_out::refly(&l).map_err(anyhow::Error::msg)?;
+    let refly_s = t_fly.elapsed().as_secs_f64();
+    // one reachability state, at the route's top of climb
+    let env = voltwake_sim::planner::SceneEnvironment::from_scene(&loaded, None)?;
+    let table = crate::cmd_reach::reach_table(&env);
+    let fields = crate::cmd_reach::fields(&loaded, &env);
+    let reach = voltwake_sim::planner::reach::Reach {
+        perf: &table,
+        wind: &env.wind,
+        heights: env.heights.as_deref(),
+        frame: env.frame,
+        battery: &env.battery,
+        fields: &fields,
+        opts: Default::default(),
+    };
+    let leg = &r.routes[0].legs[r.routes[0].legs.len() / 2];
+    let state = voltwake_sim::planner::reach::ReachState {
+        t_s: 0.0,
+        east_m: leg.to_m.0,
+        north_m: leg.to_m.1,
+        alt_msl_m: leg.to_alt_msl_m,
+        soc: 0.6,
+    };
+    let t_r = Instant::now();
+    let _ = reach.from_state(&state);
+    let reach_s = t_r.elapsed().as_secs_f64();
+    let load1 = vs_jsbsim::load_1min();
+    let st = &r.stats;
+    println!(
+        "plan KPOC → KWJF: {:.2} s (best of {repeat}; inputs {:.2} s: terrain files, asset): cost \
+         table {:.2} s ({} trims), terrain {:.2} s ({} samples), search {:.2} s \
+         ({} evaluations, {:.0}/s; {} states expanded in {} searches)",
+        st.total_s,
+        inputs_s,
+        st.table_s,
+        st.trims,
+        st.terrain_s,
+        st.terrain_samples,
+        st.search_s,
+        st.evaluations,
+        st.evaluations_per_s,
+        st.expanded,
+        st.searches
+    );
+    println!(
+        "full run of the best route: {refly_s:.2} s ({:.1} min flown) → planning = {:.2} full runs; \
+         reach from one state {reach_s:.3} s; load average {} → {}",
+        full.flight_time_s.unwrap_or(0.0) / 60.0,
+        st.total_s / refly_s,
+        load0.map_or("?".into(), |l| format!("{l:.2}")),
+        load1.map_or("?".into(), |l| format!("{l:.2}"))
+    );
+    Ok(serde_json::json!({
+        "planner": {
+            "trip": "KPOC → KWJF",
+            "plan_s": st.total_s,
+            "inputs_s": inputs_s,
+            "stats": st,
+            "refly_s": refly_s,
+            "plan_over_refly": st.total_s / refly_s,
+            "reach_one_state_s": reach_s,
+            "load_1min_before": load0,
+            "load_1min_after": load1,
+        }
+    }))
 }

@@ -8,6 +8,8 @@ pub mod cmd_fault_study;
 pub mod cmd_fit;
 pub mod cmd_lbm_bench;
 pub mod cmd_mission_calc;
+pub mod cmd_plan_route;
+pub mod cmd_reach;
 pub mod cmd_run;
 pub mod cmd_size_hybrid;
 pub mod cmd_sweep;

@@ -4,8 +4,8 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use voltwake_cli::{
     cmd_bake_airwake, cmd_bench, cmd_check, cmd_fault_study, cmd_fit, cmd_lbm_bench,
-    cmd_mission_calc, cmd_run, cmd_size_hybrid, cmd_sweep, cmd_synth_logs, cmd_validate,
-    cmd_validate_model,
+    cmd_mission_calc, cmd_plan_route, cmd_reach, cmd_run, cmd_size_hybrid, cmd_sweep,
+    cmd_synth_logs, cmd_validate, cmd_validate_model,
 };
 
 #[derive(Parser, Debug)]
@@ -51,6 +51,12 @@ enum Command {
     FaultStudy(cmd_fault_study::FaultStudyArgs),
     /// Hybrid-electric sizing sweep over architectures and hybridisation factors.
     SizeHybrid(cmd_size_hybrid::SizeHybridArgs),
+    /// Plan energy-aware routes between two airports over the terrain (fixed-wing): route
+    /// scenes, each re-flown with the full simulation, compared with hand-drawn ones.
+    PlanRoute(Box<cmd_plan_route::PlanRouteArgs>),
+    /// Which airports are still reachable (by glide, with power, reserve kept) from a moment of
+    /// a run, or along the whole run.
+    Reach(cmd_reach::ReachArgs),
     /// Write the scene JSON Schema (the field reference).
     Schema {
         /// Output file (default: print to stdout).
@@ -133,6 +139,8 @@ fn run_cli() -> Result<()> {
         Command::LbmBench(a) => cmd_lbm_bench::run(&a)?,
         Command::SizeHybrid(a) => cmd_size_hybrid::run(&a)?,
         Command::MissionCalc(a) => cmd_mission_calc::run(&a)?,
+        Command::PlanRoute(a) => cmd_plan_route::run(&a)?,
+        Command::Reach(a) => cmd_reach::run(&a)?,
         Command::FaultStudy(a) => {
             cmd_fault_study::run(&a)?;
         }

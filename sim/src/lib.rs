@@ -19,6 +19,7 @@ pub mod integrate;
 pub mod lbm;
 pub mod metrics;
 pub mod mission;
+pub mod planner;
 pub mod powertrain;
 pub mod recorder;
 pub mod rigid_body;

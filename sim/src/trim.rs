@@ -223,7 +223,15 @@ impl CostFunction for Problem<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, ArgminError> {
-        Ok(self.residuals(x).iter().map(|r| r * r).sum())
+        // A non-finite point (a line-search step into NaN, an overflow in the aerodynamics)
+        // costs a large finite value, so the line search backs off instead of looping on NaN
+        // (seen at 8,000 ft in level flight at 60 KCAS: More–Thuente never left its loop).
+        let c: f64 = self.residuals(x).iter().map(|r| r * r).sum();
+        Ok(if c.is_finite() && x.iter().all(|v| v.is_finite()) {
+            c
+        } else {
+            NON_FINITE_COST
+        })
     }
 }
 
@@ -245,6 +253,9 @@ impl Gradient for Problem<'_, '_> {
         Ok(g)
     }
 }
+
+/// The cost of a trim point whose residuals are not finite.
+const NON_FINITE_COST: f64 = 1e30;
 
 /// Residual below which a trim is accepted (scaled: g-units and rad/s²).
 pub const TRIM_TOLERANCE: f64 = 1e-6;

@@ -296,6 +296,10 @@ impl EcmBattery {
     pub fn soh(&self) -> f64 {
         self.soh
     }
+    /// Pack capacity at the present state of health, A·h.
+    pub fn capacity_ah(&self) -> f64 {
+        self.capacity_ah
+    }
     /// Voltages across the RC branches, V (pack).
     pub fn rc_voltages_v(&self) -> [f64; 2] {
         self.v_rc

@@ -33,6 +33,9 @@ pub struct Scene {
     /// Named waypoints (usable by name in route segments).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub waypoints: Vec<Waypoint>,
+    /// Areas the route planner keeps out of (restricted airspace, noise-sensitive areas).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub no_go: Vec<NoGoArea>,
     /// Fixed-wing route as trim segments.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub route: Option<Route>,
@@ -235,6 +238,61 @@ pub struct Waypoint {
     pub name: String,
     pub lat_deg: f64,
     pub lon_deg: f64,
+}
+
+/// An area the route planner must keep out of (`voltwake plan-route`): a polygon of
+/// `[lat_deg, lon_deg]` vertices (closed implicitly, at least 3), optionally only between a floor
+/// and a ceiling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NoGoArea {
+    pub name: String,
+    /// Vertices `[lat_deg, lon_deg]` in order around the area.
+    pub points: Vec<[f64; 2]>,
+    /// Floor, ft MSL (default: the surface).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_ft: Option<f64>,
+    /// Ceiling, ft MSL (default: unlimited).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ceiling_ft: Option<f64>,
+}
+
+impl Scene {
+    /// The scene as TOML text (schema v1), as Save and the planner write it.
+    pub fn to_toml(&self) -> Result<String, String> {
+        toml::to_string_pretty(self).map_err(|e| format!("cannot serialize the scene: {e}"))
+    }
+
+    /// Every file path the scene names (each relative to the scene file), to rebase a scene
+    /// written into another folder.
+    pub fn paths_mut(&mut self) -> Vec<&mut PathBuf> {
+        let mut v: Vec<&mut PathBuf> = self.terrain.sources.iter_mut().collect();
+        let a = &mut self.aircraft;
+        v.push(&mut a.asset);
+        for p in [
+            &mut a.propeller.surrogate,
+            &mut a.battery.surrogate,
+            &mut a.battery.voltage_surrogate,
+            &mut a.battery.heat_surrogate,
+            &mut a.battery.thermal_surrogate,
+            &mut a.motor.surrogate,
+            &mut a.motor.thermal_surrogate,
+            &mut a.inverter.surrogate,
+            &mut a.inverter.thermal_surrogate,
+        ] {
+            v.extend(p.as_mut());
+        }
+        for b in &mut self.buildings {
+            if let Some(w) = &mut b.airwake {
+                v.push(&mut w.table);
+                v.extend(w.nested.iter_mut());
+            }
+        }
+        if let Some(m) = &mut self.multirotor {
+            v.extend(m.battery.cell_asset.as_mut());
+        }
+        v
+    }
 }
 
 /// How the route's lateral guidance treats the wind.
@@ -617,6 +675,33 @@ pub(crate) fn validate(loaded: &super::LoadedScene) -> Result<(), super::SceneEr
     for (i, w) in s.waypoints.iter().enumerate() {
         in_range(&format!("waypoints[{i}].lat_deg"), w.lat_deg, -90.0, 90.0)?;
         in_range(&format!("waypoints[{i}].lon_deg"), w.lon_deg, -180.0, 180.0)?;
+    }
+    for (i, z) in s.no_go.iter().enumerate() {
+        if z.points.len() < 3 {
+            return bad(
+                &format!("no_go[{i}].points"),
+                format!(
+                    "a polygon needs at least 3 vertices, got {}",
+                    z.points.len()
+                ),
+            );
+        }
+        for (k, [lat, lon]) in z.points.iter().enumerate() {
+            in_range(&format!("no_go[{i}].points[{k}][0]"), *lat, -90.0, 90.0)?;
+            in_range(&format!("no_go[{i}].points[{k}][1]"), *lon, -180.0, 180.0)?;
+        }
+        if let Some(f) = z.floor_ft {
+            in_range(&format!("no_go[{i}].floor_ft"), f, -1500.0, 60_000.0)?;
+        }
+        if let Some(c) = z.ceiling_ft {
+            in_range(&format!("no_go[{i}].ceiling_ft"), c, -1500.0, 60_000.0)?;
+            if c <= z.floor_ft.unwrap_or(f64::NEG_INFINITY) {
+                return bad(
+                    &format!("no_go[{i}].ceiling_ft"),
+                    format!("{c} ft is not above the floor"),
+                );
+            }
+        }
     }
     let known = |name: &str| {
         s.airports.iter().any(|a| a.ident == name) || s.waypoints.iter().any(|w| w.name == name)
