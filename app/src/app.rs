@@ -38,6 +38,9 @@ pub struct StartOptions {
     pub offer_recovery: bool,
     /// Start a run of the opened scene on the first frame (`--run`).
     pub run_at_start: bool,
+    /// Plan a route between these two airports of the opened scene on the first frame, in the
+    /// Plan tab (`--plan FROM:TO`).
+    pub plan_at_start: Option<(String, String)>,
     /// Where runs record to (default: stream to a spawned viewer, else `out/SCENE.rrd`).
     pub run_options: Option<crate::run_panel::RunOptions>,
     pub builder: Option<SimBuilder>,
@@ -55,6 +58,7 @@ impl Default for StartOptions {
             state_dir: None,
             offer_recovery: true,
             run_at_start: false,
+            plan_at_start: None,
             run_options: None,
             builder: None,
             process_start: Instant::now(),
@@ -68,6 +72,7 @@ pub enum BottomTab {
     Run,
     Results,
     Sweep,
+    RoutePlanner,
 }
 
 /// Something that would discard unsaved work, waiting for the user's answer.
@@ -117,6 +122,8 @@ pub struct StudioApp {
     pub results: Option<ResultsView>,
     /// Parameter sweeps of the scene file (the simulator's sweep library).
     pub sweep: crate::sweep_panel::SweepPanel,
+    /// Route planning between two airports of the scene (the simulator's planner).
+    pub planner: crate::plan_panel::PlanPanel,
     pub status: String,
     /// An error to show in a modal (opening a malformed scene...).
     pub error_modal: Option<String>,
@@ -141,6 +148,7 @@ pub struct StudioApp {
     allow_close: bool,
     /// Start a run on the next frame (`--run`).
     run_pending: bool,
+    plan_pending: Option<(String, String)>,
     /// Set when the window should close (the app asked for it).
     pub quit_requested: bool,
 }
@@ -158,6 +166,7 @@ impl StudioApp {
             run: RunPanel::new(opts.builder.clone().unwrap_or_else(default_builder)),
             results: None,
             sweep: Default::default(),
+            planner: Default::default(),
             status: String::new(),
             error_modal: None,
             plan: Plan::default(),
@@ -178,6 +187,7 @@ impl StudioApp {
             aircraft_choices: (None, Vec::new()),
             allow_close: false,
             run_pending: opts.run_at_start,
+            plan_pending: opts.plan_at_start.clone(),
             quit_requested: false,
         };
         if let Some(o) = &opts.run_options {
@@ -738,6 +748,7 @@ impl StudioApp {
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Run, "Run & record");
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Results, "Results");
             ui.selectable_value(&mut self.bottom_tab, BottomTab::Sweep, "Sweep");
+            ui.selectable_value(&mut self.bottom_tab, BottomTab::RoutePlanner, "Plan");
         });
         ui.separator();
         match self.bottom_tab {
@@ -773,6 +784,22 @@ impl StudioApp {
                 let dirty = self.doc.is_dirty();
                 self.sweep.ui(ui, path.as_deref(), dirty);
             }
+            BottomTab::RoutePlanner => {
+                let version = self.doc.version();
+                let (start, take) = self.planner.ui(ui, &self.doc.scene, version);
+                if start {
+                    let anchor = self.doc.anchor_path();
+                    let scene = self.doc.scene.clone();
+                    let c = ui.ctx().clone();
+                    self.planner.start(&scene, &anchor, version, &c);
+                }
+                if let Some(u) = take {
+                    self.apply(crate::commands::Command::UsePlannedRoute {
+                        route: u.route,
+                        waypoints: u.waypoints,
+                    });
+                }
+            }
             BottomTab::Results => match &mut self.results {
                 Some(r) => r.ui(ui),
                 None => {
@@ -804,6 +831,7 @@ impl StudioApp {
             self.bottom_tab = BottomTab::Results;
         }
         self.sweep.poll(&ctx);
+        self.planner.poll();
         self.shortcuts(&ctx);
 
         // Close requests from the window manager: ask first if there is unsaved work.
@@ -866,6 +894,12 @@ impl StudioApp {
                 flown,
                 cursor: &cursor,
                 mission: &self.mission,
+                candidates: self
+                    .planner
+                    .view
+                    .as_ref()
+                    .map(|v| v.lines.as_slice())
+                    .unwrap_or(&[]),
             };
             actions = self.map.ui(ui, &input);
         });
@@ -890,10 +924,24 @@ impl StudioApp {
                 self.start_run(&ctx);
             }
         }
+        if let Some((from, to)) = self.plan_pending.take()
+            && self.error_modal.is_none()
+        {
+            // `--plan FROM:TO`: the Plan tab, planning the opened scene
+            self.bottom_tab = BottomTab::RoutePlanner;
+            self.planner.from = from;
+            self.planner.to = to;
+            let (scene, anchor) = (self.doc.scene.clone(), self.doc.anchor_path());
+            self.planner
+                .start(&scene, &anchor, self.doc.version(), &ctx);
+        }
         self.autosave.tick(ctx.input(|i| i.time), &self.doc);
 
         if let Some(job) = &mut self.screenshot {
-            match job.frame(&ctx, ready && !self.run.is_running()) {
+            match job.frame(
+                &ctx,
+                ready && !self.run.is_running() && !self.planner.is_running(),
+            ) {
                 ScreenshotStep::Wait => {}
                 ScreenshotStep::Done(r) => {
                     match r {

@@ -56,6 +56,11 @@ pub enum Command {
     },
     SetRouteStart(RouteStart),
     SetRouteMode(RouteMode),
+    /// Take a route from the planner: it replaces the route, its waypoints are added.
+    UsePlannedRoute {
+        route: Route,
+        waypoints: Vec<Waypoint>,
+    },
     SetTransition(Transition),
     AddBuilding(Building),
     SetBuilding {
@@ -98,6 +103,7 @@ impl Command {
             Command::DeleteSegment { index } => format!("delete segment {}", index + 1),
             Command::SetRouteStart(_) => "edit route start".into(),
             Command::SetRouteMode(_) => "change route mode".into(),
+            Command::UsePlannedRoute { .. } => "use planned route".into(),
             Command::SetTransition(_) => "change segment transition".into(),
             Command::AddBuilding(b) => format!("add building {}", b.name),
             Command::SetBuilding {
@@ -247,6 +253,18 @@ impl Command {
             }
             Command::SetRouteMode(m) => {
                 scene.route.as_mut().ok_or("the scene has no route")?.mode = *m;
+            }
+            Command::UsePlannedRoute { route, waypoints } => {
+                for w in waypoints {
+                    check_latlon(w.lat_deg, w.lon_deg)?;
+                    if scene.waypoints.iter().any(|o| o.name == w.name)
+                        || scene.airports.iter().any(|a| a.ident == w.name)
+                    {
+                        return Err(format!("a point named {} exists already", w.name));
+                    }
+                }
+                scene.waypoints.extend(waypoints.iter().cloned());
+                scene.route = Some(route.clone());
             }
             Command::SetTransition(t) => {
                 scene

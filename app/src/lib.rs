@@ -42,6 +42,7 @@ pub mod map_view;
 pub mod markers;
 pub mod mission_view;
 pub mod plan;
+pub mod plan_panel;
 pub mod profile_view;
 pub mod results;
 pub mod run_panel;

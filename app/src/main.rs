@@ -39,6 +39,10 @@ struct Args {
     /// Do not offer recovery of unsaved work from an earlier session.
     #[arg(long)]
     no_recovery: bool,
+    /// Plan a route between two airports of the opened scene at once (the Plan tab), e.g.
+    /// `--plan KVNY:KTOA`.
+    #[arg(long, value_name = "FROM:TO")]
+    plan: Option<String>,
 }
 
 fn main() -> anyhow::Result<()> {
@@ -73,6 +77,15 @@ fn main() -> anyhow::Result<()> {
             ..defaults
         }
     });
+    let plan_at_start = match &args.plan {
+        Some(p) => {
+            let (a, b) = p
+                .split_once(':')
+                .ok_or_else(|| anyhow::anyhow!("--plan wants FROM:TO (airport idents), got {p}"))?;
+            Some((a.to_owned(), b.to_owned()))
+        }
+        None => None,
+    };
     let opts = StartOptions {
         scene,
         screenshot: args.screenshot,
@@ -82,6 +95,7 @@ fn main() -> anyhow::Result<()> {
         state_dir: None,
         offer_recovery: !args.no_recovery,
         run_at_start: args.run,
+        plan_at_start,
         run_options,
         builder: None,
         process_start,

@@ -101,6 +101,8 @@ pub struct MapInput<'a> {
     pub cursor: &'a [[f64; 2]],
     /// The points and legs of an `[evtol]`, `[multirotor]` or `[hybrid]` mission.
     pub mission: &'a crate::mission_view::MissionOverlay,
+    /// Candidate routes of the planner (east, north), departure first.
+    pub candidates: &'a [Vec<[f64; 2]>],
 }
 
 const WAYPOINT_R: f32 = 6.0;
@@ -345,6 +347,12 @@ impl MapView {
             let c = self.to_screen(rect, p[0], p[1]);
             painter.circle_stroke(c, 9.0, Stroke::new(3.0, Color32::from_rgb(255, 90, 70)));
             painter.circle_filled(c, 3.0, Color32::from_rgb(255, 90, 70));
+        }
+        for (k, c) in input.candidates.iter().enumerate() {
+            let color = crate::plan_panel::candidate_color(k);
+            for pts in self.polylines_in_view(rect, c.iter().map(|p| (p[0], p[1]))) {
+                painter.add(Shape::dashed_line(&pts, Stroke::new(2.5, color), 10.0, 6.0));
+            }
         }
         for flown in input.flown {
             let en = flown.iter().map(|p| (p[0], p[1]));
