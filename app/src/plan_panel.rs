@@ -77,8 +77,9 @@ impl PlanPanel {
         let ctx = ctx.clone();
         std::thread::spawn(move || {
             let out = (|| -> Result<PlanView, String> {
-                let (inputs, climb) =
+                let inputs =
                     PlanInputs::from_scene(&loaded, None, &from, &to).map_err(|e| e.to_string())?;
+                let climb = inputs.env.climb;
                 let opts = PlanOptions {
                     objective,
                     climb,
@@ -86,6 +87,7 @@ impl PlanPanel {
                 };
                 let result = plan(&inputs, &opts).map_err(|e| e.to_string())?;
                 let start = inputs
+                    .env
                     .frame
                     .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
                 let scenes = result

@@ -473,7 +473,8 @@ fn bench_planner(repeat: usize) -> Result<serde_json::Value> {
     let path = crate::scenes::scenes_dir().join("kpoc_kwjf_direct.toml");
     let loaded = voltwake_sim::scenario::load_scene(&path)?;
     let t_in = Instant::now();
-    let (inputs, climb) = PlanInputs::from_scene(&loaded, None, "KPOC", "KWJF")?;
+    let inputs = PlanInputs::from_scene(&loaded, None, "KPOC", "KWJF")?;
+    let climb = inputs.env.climb;
     let inputs_s = t_in.elapsed().as_secs_f64();
     // the request is infeasible under the 30 % reserve (the best route lands near 23 %): time
     // the search that returns routes
@@ -514,15 +515,12 @@ fn bench_planner(repeat: usize) -> Result<serde_json::Value> {
     let env = voltwake_sim::planner::SceneEnvironment::from_scene(&loaded, None)?;
     let table = crate::cmd_reach::reach_table(&env);
     let fields = crate::cmd_reach::fields(&loaded, &env);
-    let reach = voltwake_sim::planner::reach::Reach {
-        perf: &table,
-        wind: &env.wind,
-        heights: env.heights.as_deref(),
-        frame: env.frame,
-        battery: &env.battery,
-        fields: &fields,
-        opts: Default::default(),
-    };
+    let reach = voltwake_sim::planner::reach::Reach::in_environment(
+        &env,
+        &table,
+        &fields,
+        Default::default(),
+    );
     let leg = &r.routes[0].legs[r.routes[0].legs.len() / 2];
     let state = voltwake_sim::planner::reach::ReachState {
         t_s: 0.0,

@@ -150,8 +150,8 @@ pub fn plan_and_compare(args: &PlanRouteArgs, out: &Path) -> Result<Planned> {
         .unwrap_or_else(crate::scenes::default_scene);
     let loaded = voltwake_sim::scenario::load_scene(&scene_path)?;
     let request = options(args)?;
-    let (inputs, climb) =
-        PlanInputs::from_scene(&loaded, args.aircraft.as_deref(), &args.from, &args.to)?;
+    let inputs = PlanInputs::from_scene(&loaded, args.aircraft.as_deref(), &args.from, &args.to)?;
+    let climb = inputs.env.climb;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut base = loaded.scene.clone();
     if let Some(a) = &args.aircraft {
@@ -447,18 +447,12 @@ pub fn markdown(result: &PlanResult, cmp: &Comparison) -> String {
 /// Plan view (east/north, km) and altitude profiles with the terrain under each route.
 pub fn plot_png(result: &PlanResult, inputs: &PlanInputs) -> Result<Vec<u8>> {
     use plotters::prelude::*;
-    static FONT: std::sync::Once = std::sync::Once::new();
-    FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            epaint_default_fonts::HACK_REGULAR,
-        );
-    });
+    voltwake_sim::mission::sweep::register_font().map_err(anyhow::Error::msg)?;
     let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("plot: {e}");
     let (w, h) = (1400u32, 600u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     let start = inputs
+        .env
         .frame
         .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
     let colors = [
@@ -476,7 +470,7 @@ pub fn plot_png(result: &PlanResult, inputs: &PlanInputs) -> Result<Vec<u8>> {
         for r in &result.routes {
             pts.extend(r.legs.iter().map(|l| l.to_m));
         }
-        for z in &inputs.zones {
+        for z in &inputs.env.zones {
             pts.extend(z.vertices_m.iter().copied());
         }
         let (mut e0, mut e1, mut n0, mut n1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -505,7 +499,7 @@ pub fn plot_png(result: &PlanResult, inputs: &PlanInputs) -> Result<Vec<u8>> {
             .y_desc("north, km")
             .draw()
             .map_err(|e| err(&e))?;
-        for z in &inputs.zones {
+        for z in &inputs.env.zones {
             let mut v: Vec<(f64, f64)> = z
                 .vertices_m
                 .iter()
@@ -554,9 +548,12 @@ pub fn plot_png(result: &PlanResult, inputs: &PlanInputs) -> Result<Vec<u8>> {
                 for i in 0..=n {
                     let f = i as f64 / n as f64;
                     let p = (a.0 + f * (l.to_m.0 - a.0), a.1 + f * (l.to_m.1 - a.1));
-                    let (lat, lon) = inputs.frame.latlon_from_en(p.0, p.1);
-                    if let Some((hm, _)) =
-                        inputs.heights.as_deref().and_then(|t| t.height(lat, lon))
+                    let (lat, lon) = inputs.env.frame.latlon_from_en(p.0, p.1);
+                    if let Some((hm, _)) = inputs
+                        .env
+                        .heights
+                        .as_deref()
+                        .and_then(|t| t.height(lat, lon))
                     {
                         ground.push(((s + f * l.distance_m) / 1000.0, m_to_ft(hm)));
                     }

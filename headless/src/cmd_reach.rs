@@ -6,9 +6,12 @@
 
 use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
+use voltwake_sim::events::Level;
 use voltwake_sim::planner::SceneEnvironment;
 use voltwake_sim::planner::performance::PerformanceTable;
 use voltwake_sim::planner::reach::{Field, Reach, ReachOptions, ReachResult, ReachState};
+use voltwake_sim::recorder::Recorder;
+use voltwake_sim::recorder::rerun_rec::{RerunRecorder, RerunSink};
 use voltwake_sim::units::{ft_to_m, m_to_ft};
 
 #[derive(clap::Args, Debug)]
@@ -28,12 +31,21 @@ pub struct ReachArgs {
     /// Write the result (with footprints as lat/lon) as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// With --at: record the run to this `.rrd` with the reach as a layer (`world/reach/glide`,
+    /// `world/reach/powered` footprints over the terrain; one `reach/airports` event per field
+    /// at the chosen time).
+    #[arg(long, value_name = "OUT.rrd", requires = "at")]
+    pub save: Option<PathBuf>,
 }
 
-/// The states of a run at its recorded times: (t, east, north, alt, soc).
-fn run_states(loaded: &voltwake_sim::scenario::LoadedScene) -> Result<Vec<ReachState>> {
+/// The states of a run at its recorded times: (t, east, north, alt, soc). `rec` also receives
+/// the run.
+fn run_states(
+    loaded: &voltwake_sim::scenario::LoadedScene,
+    rec: Option<&mut dyn Recorder>,
+) -> Result<Vec<ReachState>> {
     let mut sim = voltwake_sim::vehicle::build(loaded)?;
-    let report = voltwake_sim::runner::run(sim.as_mut(), None, None);
+    let report = voltwake_sim::runner::run(sim.as_mut(), rec, None);
     let get = |k: &str| {
         report
             .series
@@ -106,19 +118,25 @@ pub fn run(args: &ReachArgs) -> Result<()> {
             scene_path.display()
         );
     }
-    let reach = Reach {
-        perf: &table,
-        wind: &env.wind,
-        heights: env.heights.as_deref(),
-        frame: env.frame,
-        battery: &env.battery,
-        fields: &fields,
-        opts: ReachOptions {
-            reserve_soc: args.reserve,
-            ..ReachOptions::default()
-        },
+    let opts = ReachOptions {
+        reserve_soc: args.reserve,
+        ..ReachOptions::default()
     };
-    let states = run_states(&loaded)?;
+    let reach = Reach::in_environment(&env, &table, &fields, opts);
+    let mut rrd = match &args.save {
+        Some(p) => {
+            let r = RerunRecorder::new(
+                &RerunSink::Save(p.clone()),
+                &voltwake_sim::recorder::scene_recording_id(&loaded.scene),
+            )
+            .context("cannot open the Rerun recording")?;
+            r.send_recording_name(&format!("{} (reach)", loaded.scene.name))
+                .context("cannot write the recording's name")?;
+            Some(r)
+        }
+        None => None,
+    };
+    let states = run_states(&loaded, rrd.as_mut().map(|r| r as &mut dyn Recorder))?;
     let Some(last) = states.last() else {
         bail!("the run recorded no state");
     };
@@ -135,6 +153,14 @@ pub fn run(args: &ReachArgs) -> Result<()> {
             let r = reach.from_state(s);
             let secs = t0.elapsed().as_secs_f64();
             print_one(&r, secs);
+            if let Some(rec) = &mut rrd {
+                record_reach(rec, &r, &env);
+                rec.finish().context("cannot finish the recording")?;
+                println!(
+                    "recorded the run and the reach layer to {}",
+                    args.save.as_ref().expect("--save").display()
+                );
+            }
             if let Some(p) = &args.json {
                 let v = serde_json::json!({
                     "reach": r,
@@ -239,6 +265,60 @@ fn intervals(results: &[ReachResult], ok: fn(&ReachResult) -> bool) -> Vec<(f64,
     }
     out.extend(open);
     out
+}
+
+/// The reach as a recording layer: the footprints on the terrain (20 m above it) and one event
+/// per airport at the state's time.
+fn record_reach(rec: &mut dyn Recorder, r: &ReachResult, env: &SceneEnvironment) {
+    let on_ground = |pts: &[(f64, f64)]| -> Vec<[f64; 3]> {
+        let mut v: Vec<[f64; 3]> = pts
+            .iter()
+            .map(|p| {
+                let (lat, lon) = env.frame.latlon_from_en(p.0, p.1);
+                let h = env
+                    .heights
+                    .as_deref()
+                    .and_then(|t| t.height(lat, lon))
+                    .map_or(0.0, |(h, _)| h);
+                [p.0, p.1, h + 20.0]
+            })
+            .collect();
+        if let Some(first) = v.first().copied() {
+            v.push(first);
+        }
+        v
+    };
+    rec.set_time(r.state.t_s);
+    rec.static_line_strip(
+        "world/reach/glide",
+        &on_ground(&r.glide_footprint_m),
+        [60, 200, 90, 255],
+    );
+    rec.static_line_strip(
+        "world/reach/powered",
+        &on_ground(&r.powered_footprint_m),
+        [255, 170, 30, 255],
+    );
+    for a in &r.airports {
+        rec.event(
+            "reach/airports",
+            if a.by_glide || a.by_power {
+                Level::Info
+            } else {
+                Level::Warn
+            },
+            &format!(
+                "{}: {:.1} km at {:.0}°; by glide {} (margin {:.0} ft); with power {} ({:.1} % SOC on arrival)",
+                a.ident,
+                a.distance_m / 1000.0,
+                a.bearing_deg,
+                if a.by_glide { "yes" } else { "no" },
+                m_to_ft(a.glide_arrival_margin_m),
+                if a.by_power { "yes" } else { "no" },
+                100.0 * a.powered_arrival_soc
+            ),
+        );
+    }
 }
 
 fn latlon(env: &SceneEnvironment, pts: &[(f64, f64)]) -> Vec<[f64; 2]> {

@@ -112,14 +112,7 @@ fn color(a: Architecture) -> plotters::style::RGBColor {
 /// Render the sweep: endurance vs HF (left) and fuel/battery mass vs HF (right), as PNG bytes.
 pub fn plot_png(s: &SizingSweep) -> anyhow::Result<Vec<u8>> {
     use plotters::prelude::*;
-    static FONT: std::sync::Once = std::sync::Once::new();
-    FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            epaint_default_fonts::HACK_REGULAR,
-        );
-    });
+    voltwake_sim::mission::sweep::register_font().map_err(anyhow::Error::msg)?;
     let (w, h) = (1200u32, 500u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     {

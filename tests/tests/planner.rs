@@ -109,7 +109,8 @@ fn kpoc_kwjf_no_route_keeps_the_reserve_but_the_planned_one_arrives() {
 #[test]
 fn planning_is_deterministic() {
     let loaded = voltwake_sim::scenario::load_scene(&scene_path("kvny_ktoa")).unwrap();
-    let (inputs, climb) = PlanInputs::from_scene(&loaded, None, "KVNY", "KTOA").unwrap();
+    let inputs = PlanInputs::from_scene(&loaded, None, "KVNY", "KTOA").unwrap();
+    let climb = inputs.env.climb;
     let opts = PlanOptions {
         climb,
         ..PlanOptions::default()
@@ -143,4 +144,50 @@ fn unknown_airports_and_bad_flags_are_clear_errors() {
     a.objective = "fastest".into();
     let msg = format!("{:#}", plan_and_compare(&a, dir.path()).err().unwrap());
     assert!(msg.contains("min_time"), "{msg}");
+}
+
+#[test]
+fn reach_at_a_moment_writes_its_footprints_and_a_recording_layer() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, rrd) = (dir.path().join("reach.json"), dir.path().join("reach.rrd"));
+    voltwake_cli::cmd_reach::run(&voltwake_cli::cmd_reach::ReachArgs {
+        scene: Some(scene_path("kvny_ktoa")),
+        at: Some(600.0),
+        every: 30.0,
+        reserve: 0.30,
+        json: Some(json.clone()),
+        save: Some(rrd.clone()),
+    })
+    .unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let r = &v["reach"];
+    assert_eq!(r["airports"].as_array().unwrap().len(), 5);
+    assert_eq!(v["glide_footprint_latlon"].as_array().unwrap().len(), 72);
+    // 600 s into the commute, ≈ 3,800 ft over the basin: KTOA (21.6 km) is beyond a 14.4:1
+    // glide from there (≈ 16.7 km at most) but within reach with power and the reserve kept
+    let ktoa = r["airports"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|a| a["ident"] == "KTOA")
+        .unwrap();
+    let height = r["state"]["alt_msl_m"].as_f64().unwrap();
+    let still_air_reach_m = height * r["glide_ratio"].as_f64().unwrap();
+    assert!(ktoa["distance_m"].as_f64().unwrap() > still_air_reach_m);
+    assert!(!ktoa["by_glide"].as_bool().unwrap());
+    assert!(ktoa["by_power"].as_bool().unwrap());
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 0);
+    if let Some(cli) = voltwake_tests::rerun_cli() {
+        let out = std::process::Command::new(cli)
+            .args(["rrd", "print"])
+            .arg(&rrd)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains("/world/reach/glide") && text.contains("/reach/airports"),
+            "{text}"
+        );
+    }
 }

@@ -215,17 +215,11 @@ impl BatteryEstimate {
     }
 }
 
-/// Everything the planner reads: the aircraft, the air, the terrain and the zones.
+/// Everything the planner reads: the trip, and the aircraft, air, terrain and zones.
 pub struct PlanInputs {
-    pub frame: LocalFrame,
+    pub env: SceneEnvironment,
     pub from: Endpoint,
     pub to: Endpoint,
-    pub model: SteadyModel,
-    pub atmosphere: Atmosphere,
-    pub wind: SteadyWind,
-    pub heights: Option<Box<dyn Heights>>,
-    pub zones: Vec<NoGoZone>,
-    pub battery: BatteryEstimate,
 }
 
 /// One leg of a planned route (a straight segment between two points of the route).
@@ -389,25 +383,30 @@ impl PlanInputs {
                 opts.cell_m
             )));
         }
-        if self.zones.len() > 64 {
+        if self.env.zones.len() > 64 {
             return Err(PlanError::Input(format!(
                 "{} no-go areas: at most 64 are supported",
-                self.zones.len()
+                self.env.zones.len()
             )));
         }
         let (levels_m, start_level, goal_level) = self.levels(opts)?;
         let t0 = Instant::now();
-        let perf = PerformanceTable::build(&self.model, &self.atmosphere, opts.climb, &levels_m);
+        let perf =
+            PerformanceTable::build(&self.env.model, &self.env.atmosphere, opts.climb, &levels_m);
         let table_s = t0.elapsed().as_secs_f64();
         let a = self
+            .env
             .frame
             .en_from_latlon(self.from.lat_deg, self.from.lon_deg);
-        let b = self.frame.en_from_latlon(self.to.lat_deg, self.to.lon_deg);
+        let b = self
+            .env
+            .frame
+            .en_from_latlon(self.to.lat_deg, self.to.lon_deg);
         let dist = (b.0 - a.0).hypot(b.1 - a.1);
         let margin = (0.3 * dist).max(20_000.0);
         let terrain = PlanTerrain {
-            heights: self.heights.as_deref(),
-            frame: self.frame,
+            heights: self.env.heights.as_deref(),
+            frame: self.env.frame,
             min_clearance_m: opts.min_clearance_m,
             coarse_margin_m: opts.coarse_margin_m,
             corridor_half_width_m: opts.corridor_half_width_m,
@@ -422,7 +421,7 @@ impl PlanInputs {
         let t1 = Instant::now();
         let lattice = Lattice::build(
             &terrain,
-            &self.zones,
+            &self.env.zones,
             a,
             b,
             (a.0.min(b.0) - margin, a.0.max(b.0) + margin),
@@ -439,7 +438,8 @@ impl PlanInputs {
         let max_wind = levels_m
             .iter()
             .map(|h| {
-                self.wind
+                self.env
+                    .wind
                     .speed_at_mps((h - self.from.elevation_msl_m).max(0.0))
             })
             .fold(0.0, f64::max);
@@ -461,9 +461,9 @@ impl PlanInputs {
         CostModel::new(
             p.levels_m.clone(),
             &p.perf,
-            &self.wind,
+            &self.env.wind,
             ground,
-            &self.zones,
+            &self.env.zones,
             weights,
         )
     }
@@ -566,6 +566,7 @@ pub fn plan(inputs: &PlanInputs, opts: &PlanOptions) -> Result<PlanResult, PlanE
     };
     let trip_m = {
         let a = inputs
+            .env
             .frame
             .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
         let b = lat.goal_m;
@@ -610,14 +611,14 @@ pub fn plan(inputs: &PlanInputs, opts: &PlanOptions) -> Result<PlanResult, PlanE
                 break 'routes;
             };
             let mut points = path_points(lat, &path);
-            let mut legs = pull_straight(&points, &model, &prepared.terrain, &inputs.zones);
+            let mut legs = pull_straight(&points, &model, &prepared.terrain, &inputs.env.zones);
             // pull again over the kept points until nothing merges (the first pass is greedy
             // from the departure and keeps the lattice's bends)
             for _ in 0..4 {
                 let kept: Vec<_> = std::iter::once(points[0])
                     .chain(legs.iter().map(|(j, _, _)| points[*j]))
                     .collect();
-                let again = pull_straight(&kept, &model, &prepared.terrain, &inputs.zones);
+                let again = pull_straight(&kept, &model, &prepared.terrain, &inputs.env.zones);
                 let done = again.len() == legs.len();
                 points = kept;
                 legs = again;
@@ -700,12 +701,12 @@ fn diagnose(
         per_j: 1.0,
         per_s: 1.0,
     };
-    if !inputs.zones.is_empty() {
+    if !inputs.env.zones.is_empty() {
         let none: Vec<NoGoZone> = Vec::new();
         let model = CostModel::new(
             prepared.levels_m.clone(),
             &prepared.perf,
-            &inputs.wind,
+            &inputs.env.wind,
             inputs.from.elevation_msl_m,
             &none,
             w,
@@ -719,7 +720,7 @@ fn diagnose(
             prepared.max_gs_mps,
         );
         if found.is_some() {
-            let names: Vec<&str> = inputs.zones.iter().map(|z| z.name.as_str()).collect();
+            let names: Vec<&str> = inputs.env.zones.iter().map(|z| z.name.as_str()).collect();
             return (
                 Constraint::NoGoAreas,
                 format!(
@@ -743,7 +744,7 @@ fn diagnose(
                 "climb performance: the aircraft cannot climb above {:.0} ft (at the climb \
                  schedule, ISA{:+.0}), and no route clears the terrain by {:.0} ft below it",
                 m_to_ft(h),
-                inputs.atmosphere.isa_delta_c,
+                inputs.env.atmosphere.isa_delta_c,
                 m_to_ft(opts.min_clearance_m)
             ),
         ),
@@ -775,7 +776,7 @@ fn summarise(
     let mut i = 0;
     for (j, g, f) in legs {
         let to_m = points[*j].0;
-        let (lat, lon) = inputs.frame.latlon_from_en(to_m.0, to_m.1);
+        let (lat, lon) = inputs.env.frame.latlon_from_en(to_m.0, to_m.1);
         energy += f.energy_j;
         time += f.time_s;
         dist += g.length_m;
@@ -802,7 +803,7 @@ fn summarise(
         .iter()
         .map(|(_, _, f)| (f.energy_j / f.time_s.max(1e-9), f.time_s))
         .collect();
-    let landing_soc = inputs.battery.soc_after_profile(&profile);
+    let landing_soc = inputs.env.battery.soc_after_profile(&profile);
     PlannedRoute {
         index,
         legs: out,
@@ -821,6 +822,7 @@ fn summarise(
 
 fn route_distance_m(route: &PlannedRoute, inputs: &PlanInputs, p: (f64, f64)) -> f64 {
     let mut a = inputs
+        .env
         .frame
         .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
     let mut best = f64::INFINITY;
@@ -983,31 +985,18 @@ pub fn scene_airport(
 }
 
 impl PlanInputs {
-    /// The inputs from a scene ([`SceneEnvironment::from_scene`]) between two of its airports;
-    /// also returns the aircraft's climb schedule.
+    /// The inputs from a scene ([`SceneEnvironment::from_scene`]) between two of its airports.
     pub fn from_scene(
         loaded: &crate::scenario::LoadedScene,
         aircraft: Option<&std::path::Path>,
         from: &str,
         to: &str,
-    ) -> Result<(Self, ClimbSchedule), PlanError> {
-        let from = scene_airport(loaded, from, "--from")?;
-        let to = scene_airport(loaded, to, "--to")?;
-        let env = SceneEnvironment::from_scene(loaded, aircraft)?;
-        Ok((
-            Self {
-                frame: env.frame,
-                from,
-                to,
-                model: env.model,
-                atmosphere: env.atmosphere,
-                wind: env.wind,
-                heights: env.heights,
-                zones: env.zones,
-                battery: env.battery,
-            },
-            env.climb,
-        ))
+    ) -> Result<Self, PlanError> {
+        Ok(Self {
+            from: scene_airport(loaded, from, "--from")?,
+            to: scene_airport(loaded, to, "--to")?,
+            env: SceneEnvironment::from_scene(loaded, aircraft)?,
+        })
     }
 }
 

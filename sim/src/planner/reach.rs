@@ -115,7 +115,26 @@ pub struct Reach<'a> {
     pub opts: ReachOptions,
 }
 
-impl Reach<'_> {
+impl<'a> Reach<'a> {
+    /// Reach in a scene's environment (its wind, terrain, frame and battery), with `perf` solved
+    /// for that aircraft.
+    pub fn in_environment(
+        env: &'a super::SceneEnvironment,
+        perf: &'a PerformanceTable,
+        fields: &'a [Field],
+        opts: ReachOptions,
+    ) -> Self {
+        Self {
+            perf,
+            wind: &env.wind,
+            heights: env.heights.as_deref(),
+            frame: env.frame,
+            battery: &env.battery,
+            fields,
+            opts,
+        }
+    }
+
     fn level(&self, alt_msl_m: f64) -> &LevelPerf {
         self.perf
             .levels

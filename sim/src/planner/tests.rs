@@ -35,7 +35,16 @@ fn inputs(
     let (lat, lon) = frame.latlon_from_en(to_en_m.0, to_en_m.1);
     let (model, battery) = model();
     PlanInputs {
-        frame,
+        env: SceneEnvironment {
+            frame,
+            model,
+            climb: PlanOptions::default().climb,
+            atmosphere: Atmosphere::with_delta(0.0),
+            wind: SteadyWind::calm(),
+            heights,
+            zones,
+            battery,
+        },
         from: Endpoint {
             ident: "A".into(),
             lat_deg: LAT0,
@@ -48,12 +57,6 @@ fn inputs(
             lon_deg: lon,
             elevation_msl_m: 0.0,
         },
-        model,
-        atmosphere: Atmosphere::with_delta(0.0),
-        wind: SteadyWind::calm(),
-        heights,
-        zones,
-        battery,
     }
 }
 
@@ -79,6 +82,7 @@ fn one_route() -> PlanOptions {
 fn points(inputs: &PlanInputs, r: &PlannedRoute) -> Vec<(f64, f64)> {
     let mut p = vec![
         inputs
+            .env
             .frame
             .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg),
     ];
@@ -120,10 +124,10 @@ fn flat_ground_gives_the_straight_line_at_the_best_range_speed() {
         .filter(|l| l.cruise_kcas.is_some())
         .max_by(|a, c| a.distance_m.total_cmp(&c.distance_m))
         .expect("a leg with a level part");
-    let air = inp.atmosphere.at(level.to_alt_msl_m);
+    let air = inp.env.atmosphere.at(level.to_alt_msl_m);
     let best = (55..=110)
         .filter_map(|kt| {
-            let p = inp.model.level_at(kt_to_mps(kt as f64), &air).ok()?;
+            let p = inp.env.model.level_at(kt_to_mps(kt as f64), &air).ok()?;
             Some((kt as f64, p.chain.battery_power_w / p.tas_mps))
         })
         .min_by(|a, c| a.1.total_cmp(&c.1))
