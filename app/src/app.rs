@@ -787,6 +787,12 @@ impl StudioApp {
             BottomTab::RoutePlanner => {
                 let version = self.doc.version();
                 let (start, take) = self.planner.ui(ui, &self.doc.scene, version);
+                let run = self.results.as_ref().map(|r| &r.report);
+                if let Some(state) = self.planner.reach_ui(ui, run) {
+                    let (scene, anchor) = (self.doc.scene.clone(), self.doc.anchor_path());
+                    let c = ui.ctx().clone();
+                    self.planner.start_reach(&scene, &anchor, state, &c);
+                }
                 if start {
                     let anchor = self.doc.anchor_path();
                     let scene = self.doc.scene.clone();
@@ -885,6 +891,7 @@ impl StudioApp {
                 .as_ref()
                 .map(|r| r.positions_at_selected())
                 .unwrap_or_default();
+            let reach = self.planner.reach_layers();
             let input = MapInput {
                 scene: &self.doc.scene,
                 plan: &self.plan,
@@ -900,6 +907,7 @@ impl StudioApp {
                     .as_ref()
                     .map(|v| v.lines.as_slice())
                     .unwrap_or(&[]),
+                reach: &reach,
             };
             actions = self.map.ui(ui, &input);
         });

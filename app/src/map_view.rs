@@ -103,6 +103,8 @@ pub struct MapInput<'a> {
     pub mission: &'a crate::mission_view::MissionOverlay,
     /// Candidate routes of the planner (east, north), departure first.
     pub candidates: &'a [Vec<[f64; 2]>],
+    /// Reach footprints (closed outlines, east/north) and their colours.
+    pub reach: &'a [(Vec<[f64; 2]>, Color32)],
 }
 
 const WAYPOINT_R: f32 = 6.0;
@@ -352,6 +354,13 @@ impl MapView {
             let color = crate::plan_panel::candidate_color(k);
             for pts in self.polylines_in_view(rect, c.iter().map(|p| (p[0], p[1]))) {
                 painter.add(Shape::dashed_line(&pts, Stroke::new(2.5, color), 10.0, 6.0));
+            }
+        }
+        for (outline, color) in input.reach {
+            let mut closed = outline.clone();
+            closed.extend(outline.first().copied());
+            for pts in self.polylines_in_view(rect, closed.iter().map(|p| (p[0], p[1]))) {
+                painter.add(Shape::line(pts, Stroke::new(2.0, *color)));
             }
         }
         for flown in input.flown {

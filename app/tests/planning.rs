@@ -8,14 +8,36 @@ use common::*;
 use egui_kittest::kittest::Queryable;
 use std::path::Path;
 use voltwake_sim::scenario::Segment;
+use voltwake_studio::StudioApp;
+
+fn kvny_ktoa() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenes/kvny_ktoa.toml")
+        .canonicalize()
+        .unwrap()
+}
+
+/// Step the app until `done` (a worker thread finished), at most `secs`.
+fn wait_for(
+    h: &mut egui_kittest::Harness<'_, StudioApp>,
+    secs: f64,
+    done: impl Fn(&StudioApp) -> bool,
+) {
+    let t0 = std::time::Instant::now();
+    while t0.elapsed().as_secs_f64() < secs {
+        h.step();
+        if done(h.state()) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    settle(h);
+}
 
 #[test]
 fn plan_tab_plans_kvny_ktoa_and_the_route_is_taken_in_one_undo_step() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../scenes/kvny_ktoa.toml")
-        .canonicalize()
-        .unwrap();
+    let scene = kvny_ktoa();
     let mut o = options(dir.path());
     o.scene = Some(scene.clone());
     let mut h = harness(o);
@@ -26,16 +48,9 @@ fn plan_tab_plans_kvny_ktoa_and_the_route_is_taken_in_one_undo_step() {
     h.state_mut().planner.to = "KTOA".into();
     settle(&mut h);
     h.get_by_label("▶ Plan").click();
-    let t0 = std::time::Instant::now();
-    while t0.elapsed().as_secs_f64() < 120.0 {
-        h.step();
-        let p = &h.state().planner;
-        if !p.is_running() && (p.view.is_some() || p.error.is_some()) {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    settle(&mut h);
+    wait_for(&mut h, 120.0, |a| {
+        !a.planner.is_running() && (a.planner.view.is_some() || a.planner.error.is_some())
+    });
     assert_eq!(h.state().planner.error, None);
     let view = h.state().planner.view.clone().expect("a plan");
     assert!(!view.lines.is_empty());
@@ -68,4 +83,39 @@ fn plan_tab_plans_kvny_ktoa_and_the_route_is_taken_in_one_undo_step() {
     h.state_mut().undo();
     settle(&mut h);
     assert_eq!(h.state().doc.scene, before);
+}
+
+#[test]
+fn reach_from_a_moment_of_the_last_run_is_drawn_and_listed() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = kvny_ktoa();
+    let mut o = options(dir.path());
+    o.scene = Some(scene.clone());
+    let mut h = harness(o);
+    // the run's report, as the Run button leaves it (the simulator's runner on the same file)
+    let loaded = voltwake_sim::scenario::load_scene(&scene).unwrap();
+    let mut sim = voltwake_sim::vehicle::build(&loaded).unwrap();
+    let report = voltwake_sim::runner::run(sim.as_mut(), None, None);
+    let frame = voltwake_studio::map_view::frame_of(&loaded.scene);
+    h.state_mut().results = Some(voltwake_studio::results::ResultsView::new(
+        report.clone(),
+        Vec::new(),
+        &frame,
+    ));
+    h.get_by_label("Plan").click();
+    settle(&mut h);
+    h.state_mut().planner.reach_t_s = 600.0;
+    settle(&mut h);
+    h.get_by_label("▶ Reach").click();
+    wait_for(&mut h, 60.0, |a| {
+        !a.planner.reach_running() && (a.planner.reach.is_some() || a.planner.reach_error.is_some())
+    });
+    assert_eq!(h.state().planner.reach_error, None);
+    let r = h.state().planner.reach.clone().expect("a reach");
+    // the state is the run's at that time
+    let s = voltwake_studio::plan_panel::run_state_at(&report, 600.0).unwrap();
+    assert_eq!(r.state, s);
+    assert_eq!(r.airports.len(), loaded.scene.airports.len());
+    assert_eq!(h.state().planner.reach_layers().len(), 2);
+    assert!(h.query_by_label_contains("KTOA: ").is_some());
 }

@@ -513,8 +513,8 @@ fn bench_planner(repeat: usize) -> Result<serde_json::Value> {
     let refly_s = t_fly.elapsed().as_secs_f64();
     // one reachability state, at the route's top of climb
     let env = voltwake_sim::planner::SceneEnvironment::from_scene(&loaded, None)?;
-    let table = crate::cmd_reach::reach_table(&env);
-    let fields = crate::cmd_reach::fields(&loaded, &env);
+    let table = voltwake_sim::planner::reach::reach_table(&env);
+    let fields = voltwake_sim::planner::reach::scene_fields(&loaded.scene, &env.frame);
     let reach = voltwake_sim::planner::reach::Reach::in_environment(
         &env,
         &table,

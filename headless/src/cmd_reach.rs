@@ -8,11 +8,12 @@ use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
 use voltwake_sim::events::Level;
 use voltwake_sim::planner::SceneEnvironment;
-use voltwake_sim::planner::performance::PerformanceTable;
-use voltwake_sim::planner::reach::{Field, Reach, ReachOptions, ReachResult, ReachState};
+use voltwake_sim::planner::reach::{
+    Reach, ReachOptions, ReachResult, ReachState, reach_table, scene_fields,
+};
 use voltwake_sim::recorder::Recorder;
 use voltwake_sim::recorder::rerun_rec::{RerunRecorder, RerunSink};
-use voltwake_sim::units::{ft_to_m, m_to_ft};
+use voltwake_sim::units::m_to_ft;
 
 #[derive(clap::Args, Debug)]
 pub struct ReachArgs {
@@ -74,29 +75,6 @@ fn run_states(
         .collect())
 }
 
-/// The reach context of a scene: performance every 1,000 ft up to 15,000 ft.
-pub fn reach_table(env: &SceneEnvironment) -> PerformanceTable {
-    let levels: Vec<f64> = (0..=15).map(|k| ft_to_m(1000.0 * k as f64)).collect();
-    PerformanceTable::build(&env.model, &env.atmosphere, env.climb, &levels)
-}
-
-pub fn fields(loaded: &voltwake_sim::scenario::LoadedScene, env: &SceneEnvironment) -> Vec<Field> {
-    loaded
-        .scene
-        .airports
-        .iter()
-        .map(|a| {
-            let (e, n) = env.frame.en_from_latlon(a.lat_deg, a.lon_deg);
-            Field {
-                ident: a.ident.clone(),
-                east_m: e,
-                north_m: n,
-                elevation_msl_m: ft_to_m(a.elevation_ft),
-            }
-        })
-        .collect()
-}
-
 pub fn run(args: &ReachArgs) -> Result<()> {
     if !(args.reserve.is_finite() && (0.0..0.95).contains(&args.reserve)) {
         bail!("--reserve {} is outside 0…0.95", args.reserve);
@@ -111,7 +89,7 @@ pub fn run(args: &ReachArgs) -> Result<()> {
     let loaded = voltwake_sim::scenario::load_scene(&scene_path)?;
     let env = SceneEnvironment::from_scene(&loaded, None)?;
     let table = reach_table(&env);
-    let fields = fields(&loaded, &env);
+    let fields = scene_fields(&loaded.scene, &env.frame);
     if fields.is_empty() {
         bail!(
             "{}: the scene has no airports to reach",

@@ -115,6 +115,29 @@ pub struct Reach<'a> {
     pub opts: ReachOptions,
 }
 
+/// The performance table reach uses: every 1,000 ft from sea level to 15,000 ft.
+pub fn reach_table(env: &super::SceneEnvironment) -> PerformanceTable {
+    let levels: Vec<f64> = (0..=15).map(|k| ft_to_m(1000.0 * k as f64)).collect();
+    PerformanceTable::build(&env.model, &env.atmosphere, env.climb, &levels)
+}
+
+/// The airports of a scene as fields to reach, in its local frame.
+pub fn scene_fields(scene: &crate::scenario::Scene, frame: &LocalFrame) -> Vec<Field> {
+    scene
+        .airports
+        .iter()
+        .map(|a| {
+            let (e, n) = frame.en_from_latlon(a.lat_deg, a.lon_deg);
+            Field {
+                ident: a.ident.clone(),
+                east_m: e,
+                north_m: n,
+                elevation_msl_m: ft_to_m(a.elevation_ft),
+            }
+        })
+        .collect()
+}
+
 impl<'a> Reach<'a> {
     /// Reach in a scene's environment (its wind, terrain, frame and battery), with `perf` solved
     /// for that aircraft.
