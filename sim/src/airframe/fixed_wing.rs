@@ -81,6 +81,9 @@ pub struct AeroCoefficients {
     pub cn_dr: f64,
 }
 
+/// Largest magnitude accepted for an aerodynamic coefficient.
+pub const AERO_COEFFICIENT_LIMIT: f64 = 200.0;
+
 /// Control surface deflection limits, degrees (negative, positive).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -212,6 +215,52 @@ impl AirframeParams {
         pos("geometry.wing_area_m2", self.geometry.wing_area_m2)?;
         pos("geometry.span_m", self.geometry.span_m)?;
         pos("geometry.mean_chord_m", self.geometry.mean_chord_m)?;
+        let a = &self.aero;
+        // Stability and control derivatives of aircraft are of order 0.001–50 (per rad, or
+        // nondimensional); beyond ±AERO_COEFFICIENT_LIMIT the linear model means nothing and
+        // trim and integration only overflow (issue 14: cl_alpha = 2³² diverged in 0.05 s).
+        for (name, v) in [
+            ("cd0", a.cd0),
+            ("k_induced", a.k_induced),
+            ("cd_beta", a.cd_beta),
+            ("cd_de", a.cd_de),
+            ("cl0", a.cl0),
+            ("cl_alpha", a.cl_alpha),
+            ("cl_q", a.cl_q),
+            ("cl_alphadot", a.cl_alphadot),
+            ("cl_de", a.cl_de),
+            ("cl_max", a.cl_max),
+            ("cy_beta", a.cy_beta),
+            ("cy_p", a.cy_p),
+            ("cy_r", a.cy_r),
+            ("cy_da", a.cy_da),
+            ("cy_dr", a.cy_dr),
+            ("croll_beta", a.croll_beta),
+            ("croll_p", a.croll_p),
+            ("croll_r", a.croll_r),
+            ("croll_da", a.croll_da),
+            ("croll_dr", a.croll_dr),
+            ("cm0", a.cm0),
+            ("cm_alpha", a.cm_alpha),
+            ("cm_q", a.cm_q),
+            ("cm_alphadot", a.cm_alphadot),
+            ("cm_de", a.cm_de),
+            ("cn_beta", a.cn_beta),
+            ("cn_p", a.cn_p),
+            ("cn_r", a.cn_r),
+            ("cn_da", a.cn_da),
+            ("cn_dr", a.cn_dr),
+        ] {
+            if !(v.is_finite() && v.abs() <= AERO_COEFFICIENT_LIMIT) {
+                return Err((
+                    format!("aero.{name}"),
+                    format!(
+                        "{v} is outside ±{AERO_COEFFICIENT_LIMIT} (a stability or control \
+                         derivative, per rad or nondimensional)"
+                    ),
+                ));
+            }
+        }
         pos("aero.cl_alpha", self.aero.cl_alpha)?;
         pos("aero.cd0", self.aero.cd0)?;
         pos("aero.k_induced", self.aero.k_induced)?;
@@ -228,5 +277,22 @@ impl AirframeParams {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn absurd_aerodynamic_coefficients_are_refused_by_name() {
+        let af = crate::test_support::velis_airframe();
+        assert_eq!(af.validate(), Ok(()));
+        let mut bad = af.clone();
+        bad.aero.cl_alpha = 4_294_967_296.0;
+        let (field, msg) = bad.validate().unwrap_err();
+        assert_eq!(field, "aero.cl_alpha");
+        assert!(msg.contains("4294967296"), "{msg}");
+        let mut bad = af;
+        bad.aero.cn_r = f64::NAN;
+        assert_eq!(bad.validate().unwrap_err().0, "aero.cn_r");
     }
 }
