@@ -127,10 +127,7 @@ impl PlanPanel {
                 ..PlanOptions::default()
             };
             let result = plan(&inputs, &opts).map_err(|e| e.to_string())?;
-            let start = inputs
-                .env
-                .frame
-                .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
+            let start = inputs.start_m();
             let scenes = result
                 .routes
                 .iter()

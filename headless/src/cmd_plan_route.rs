@@ -451,10 +451,7 @@ pub fn plot_png(result: &PlanResult, inputs: &PlanInputs) -> Result<Vec<u8>> {
     let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("plot: {e}");
     let (w, h) = (1400u32, 600u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let start = inputs
-        .env
-        .frame
-        .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
+    let start = inputs.start_m();
     let colors = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),

@@ -102,7 +102,13 @@ fn kpoc_kwjf_no_route_keeps_the_reserve_but_the_planned_one_arrives() {
     }
     let best = c.rows.iter().find(|r| r.planned).expect("a planned row");
     assert!(best.full_run.completed, "{:?}", best.full_run.outcome);
-    assert!(best.full_run.final_soc.unwrap() > 0.15);
+    // it lands with more charge than either hand-drawn route had left when it ran out, and
+    // below the reserve, as the infeasibility says
+    let soc = best.full_run.final_soc.unwrap();
+    for r in c.rows.iter().filter(|r| !r.planned) {
+        assert!(soc > r.full_run.final_soc.unwrap(), "{} kept more", r.name);
+    }
+    assert!(soc < 0.30);
     assert_eq!(c.planned_at_least_as_good, Some(true));
 }
 

@@ -17,6 +17,8 @@
 //!
 //! | module | holds |
 //! |---|---|
+//! | `environment` | the aircraft, air, terrain, zones and battery a scene gives |
+//! | `battery_estimate` | landing charge from a power profile through the scene's pack |
 //! | `performance` | steady climb / level / power-off descent / best glide per level |
 //! | `terrain_need` | the lowest allowed altitude along a segment (terrain, clearance, terminal areas) |
 //! | `airspace` | no-go polygons and segment tests |
@@ -25,6 +27,8 @@
 //! | `reach` | glide and powered reach from a state, footprints, along a run |
 
 pub mod airspace;
+pub mod battery_estimate;
+pub mod environment;
 pub mod performance;
 pub mod reach;
 pub mod scene_out;
@@ -33,16 +37,13 @@ pub mod terrain_need;
 
 use std::time::Instant;
 
-use crate::atmosphere::Atmosphere;
-use crate::frames::LocalFrame;
-use crate::powertrain::battery_ecm::EcmBattery;
 use crate::units::{ft_to_m, m_to_ft};
-use crate::validation::steady::SteadyModel;
-use crate::wind::SteadyWind;
 use airspace::NoGoZone;
+pub use battery_estimate::BatteryEstimate;
+pub use environment::{SceneEnvironment, scene_airport};
 use performance::{ClimbSchedule, PerformanceTable, SpeedPerf};
 use search::{CostModel, CostWeights, Lattice, SearchStats, SegmentFlight, SegmentGeom, State};
-use terrain_need::{Heights, PlanTerrain, TerminalAreas};
+use terrain_need::{PlanTerrain, TerminalAreas};
 
 /// What the planner optimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -141,78 +142,6 @@ pub struct Endpoint {
     pub lat_deg: f64,
     pub lon_deg: f64,
     pub elevation_msl_m: f64,
-}
-
-/// The battery for the landing-charge estimate: the scene's pack (the same equivalent circuit
-/// as the simulation, at its initial charge and temperature) and its open-circuit energy.
-#[derive(Debug, Clone)]
-pub struct BatteryEstimate {
-    pub initial_soc: f64,
-    pub capacity_ah: f64,
-    /// Pack OCV at SOC 0, 0.01, …, 1, V.
-    pub ocv_v: Vec<f64>,
-    pub r0_ohm: f64,
-    pub pack: EcmBattery,
-}
-
-impl BatteryEstimate {
-    pub fn from_battery(b: &EcmBattery, initial_soc: f64) -> Self {
-        Self {
-            initial_soc,
-            capacity_ah: b.capacity_ah(),
-            ocv_v: (0..=100).map(|k| b.ocv_at(k as f64 / 100.0)).collect(),
-            r0_ohm: b.r0_ohm(),
-            pack: b.clone(),
-        }
-    }
-
-    /// The charge after drawing each `(terminal power W, duration s)` in turn, stepped through
-    /// the pack's equivalent circuit every second (polarisation and ohmic loss included;
-    /// temperature held). Below zero once the pack cannot deliver the power: extrapolated
-    /// from the open-circuit energy still asked for.
-    pub fn soc_after_profile(&self, profile: &[(f64, f64)]) -> f64 {
-        use crate::powertrain::battery::BatteryModel;
-        let mut b = self.pack.clone();
-        let mut short_j = 0.0;
-        for &(p, t) in profile {
-            let mut left = t;
-            while left > 0.0 {
-                let dt = left.min(1.0);
-                match b.current_for_power(p) {
-                    Some(i) => b.step_current(i, dt),
-                    None => short_j += p * dt,
-                }
-                left -= dt;
-            }
-        }
-        let v0 = self.ocv_v[0].max(1.0);
-        b.soc() - short_j / (v0 * self.capacity_ah * 3600.0)
-    }
-
-    /// The charge left after `energy_j` at the terminals drawn at a mean `power_w`: the
-    /// open-circuit energy from the initial SOC down, with the ohmic loss I²R₀ at that power.
-    pub fn soc_after(&self, energy_j: f64, power_w: f64) -> f64 {
-        let ocv = |s: f64| {
-            let x = (s * 100.0).clamp(0.0, 100.0);
-            let i = (x.floor() as usize).min(99);
-            let f = x - i as f64;
-            self.ocv_v[i] + f * (self.ocv_v[i + 1] - self.ocv_v[i])
-        };
-        let v = ocv(self.initial_soc);
-        let loss = 1.0 + power_w.max(0.0) * self.r0_ohm / (v * v);
-        let mut need = energy_j.max(0.0) * loss;
-        let mut s = self.initial_soc;
-        let ds = 1e-4;
-        while need > 0.0 && s > 0.0 {
-            let de = ocv(s - 0.5 * ds) * self.capacity_ah * 3600.0 * ds;
-            if de >= need {
-                return s - ds * need / de;
-            }
-            need -= de;
-            s -= ds;
-        }
-        s.max(0.0) - need / (ocv(0.0) * self.capacity_ah * 3600.0)
-    }
 }
 
 /// Everything the planner reads: the trip, and the aircraft, air, terrain and zones.
@@ -345,6 +274,13 @@ struct Prepared<'a> {
 }
 
 impl PlanInputs {
+    /// The departure in the local frame (east, north), m.
+    pub fn start_m(&self) -> (f64, f64) {
+        self.env
+            .frame
+            .en_from_latlon(self.from.lat_deg, self.from.lon_deg)
+    }
+
     fn start_alt_m(&self) -> f64 {
         // the route's default start: just after lift-off
         self.from.elevation_msl_m + ft_to_m(50.0)
@@ -394,10 +330,7 @@ impl PlanInputs {
         let perf =
             PerformanceTable::build(&self.env.model, &self.env.atmosphere, opts.climb, &levels_m);
         let table_s = t0.elapsed().as_secs_f64();
-        let a = self
-            .env
-            .frame
-            .en_from_latlon(self.from.lat_deg, self.from.lon_deg);
+        let a = self.start_m();
         let b = self
             .env
             .frame
@@ -565,10 +498,7 @@ pub fn plan(inputs: &PlanInputs, opts: &PlanOptions) -> Result<PlanResult, PlanE
         reason,
     };
     let trip_m = {
-        let a = inputs
-            .env
-            .frame
-            .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
+        let a = inputs.start_m();
         let b = lat.goal_m;
         (b.0 - a.0).hypot(b.1 - a.1)
     };
@@ -821,10 +751,7 @@ fn summarise(
 }
 
 fn route_distance_m(route: &PlannedRoute, inputs: &PlanInputs, p: (f64, f64)) -> f64 {
-    let mut a = inputs
-        .env
-        .frame
-        .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg);
+    let mut a = inputs.start_m();
     let mut best = f64::INFINITY;
     for l in &route.legs {
         best = best.min(point_segment_m(p, a, l.to_m));
@@ -868,120 +795,6 @@ fn mean_separation_m(a: &PlannedRoute, b: &PlannedRoute) -> f64 {
 /// Speed of a steady point in knots, rounded for a scene file.
 pub(crate) fn kcas_of(s: &SpeedPerf) -> f64 {
     (s.kcas() * 10.0).round() / 10.0
-}
-
-/// The aircraft and its surroundings as a scene gives them: what planning and reach read.
-pub struct SceneEnvironment {
-    pub frame: LocalFrame,
-    pub model: SteadyModel,
-    /// The aircraft's reference climb (`reference_performance.toml` beside the asset) when it
-    /// has one, else the default.
-    pub climb: ClimbSchedule,
-    pub atmosphere: Atmosphere,
-    pub wind: SteadyWind,
-    pub heights: Option<Box<dyn Heights>>,
-    pub zones: Vec<NoGoZone>,
-    pub battery: BatteryEstimate,
-}
-
-impl SceneEnvironment {
-    /// From a scene: its terrain, atmosphere, wind, no-go areas and battery state, with the
-    /// aircraft asset of the scene or `aircraft`.
-    pub fn from_scene(
-        loaded: &crate::scenario::LoadedScene,
-        aircraft: Option<&std::path::Path>,
-    ) -> Result<Self, PlanError> {
-        use crate::powertrain::electric_chain::{ChainInit, ElectricChain};
-        let s = &loaded.scene;
-        let file = loaded.path.display().to_string();
-        let asset = match aircraft {
-            Some(p) => p.to_path_buf(),
-            None => loaded.resolve(&s.aircraft.asset),
-        };
-        let (airframe, chain_params) = crate::validation::report::load_fixed_wing(&asset)
-            .map_err(|e| PlanError::Input(e.to_string()))?;
-        let mass_kg = s.aircraft.mass_kg.unwrap_or(airframe.mass.mass_kg);
-        let reference = crate::validation::report::default_reference_path(&asset);
-        let climb = if reference.exists() {
-            let r = crate::validation::reference::FixedWingReference::load(&reference)
-                .map_err(|e| PlanError::Input(e.to_string()))?;
-            ClimbSchedule {
-                cas_mps: crate::units::kt_to_mps(r.climb.airspeed_kias),
-                battery_power_w: r.climb.battery_power_w,
-            }
-        } else {
-            PlanOptions::default().climb
-        };
-        let b = &s.aircraft.battery;
-        // the pack at the scene's battery temperature, else the sea-level outside air
-        let atmosphere = Atmosphere::with_delta(s.atmosphere.isa_delta_c);
-        let mut init = ChainInit::from_ambient(atmosphere.oat_c(0.0), b.initial_soc, b.soh);
-        if let Some(t) = b.initial_temp_c {
-            init.battery_temp_c = t;
-        }
-        let chain = ElectricChain::new(&chain_params, &init)
-            .map_err(|e| PlanError::Input(format!("{}: {e}", asset.display())))?;
-        let battery = BatteryEstimate::from_battery(chain.battery(), b.initial_soc);
-        let frame = LocalFrame::new(s.origin.lat_deg, s.origin.lon_deg);
-        let heights: Option<Box<dyn Heights>> = if s.terrain.sources.is_empty() {
-            None
-        } else {
-            let paths: Vec<_> = s
-                .terrain
-                .sources
-                .iter()
-                .map(|p| loaded.resolve(p))
-                .collect();
-            let t = crate::terrain::Terrain::load(&paths)
-                .map_err(|e| PlanError::Input(format!("{file}: terrain.sources: {e}")))?;
-            Some(Box::new(t))
-        };
-        Ok(Self {
-            frame,
-            model: SteadyModel::new(airframe, chain_params, mass_kg),
-            climb,
-            atmosphere,
-            wind: SteadyWind::from_config(&s.wind),
-            heights,
-            zones: s
-                .no_go
-                .iter()
-                .map(|z| NoGoZone::from_scene(z, &frame))
-                .collect(),
-            battery,
-        })
-    }
-}
-
-/// An airport of a scene by ident (case-insensitive), the error naming the scene and listing
-/// its airports.
-pub fn scene_airport(
-    loaded: &crate::scenario::LoadedScene,
-    ident: &str,
-    flag: &str,
-) -> Result<Endpoint, PlanError> {
-    let s = &loaded.scene;
-    s.airports
-        .iter()
-        .find(|a| a.ident.eq_ignore_ascii_case(ident))
-        .map(|a| Endpoint {
-            ident: a.ident.clone(),
-            lat_deg: a.lat_deg,
-            lon_deg: a.lon_deg,
-            elevation_msl_m: ft_to_m(a.elevation_ft),
-        })
-        .ok_or_else(|| {
-            let known: Vec<&str> = s.airports.iter().map(|a| a.ident.as_str()).collect();
-            PlanError::Input(format!(
-                "{}: {flag} `{ident}` is not an airport of this scene (airports: {})",
-                loaded.path.display(),
-                if known.is_empty() {
-                    "none".into()
-                } else {
-                    known.join(", ")
-                }
-            ))
-        })
 }
 
 impl PlanInputs {

@@ -301,7 +301,7 @@ impl<'a> Reach<'a> {
                 .powered_march(s, course, dist, f64::INFINITY)
                 .map_or(f64::INFINITY, |(_, e)| e);
             let arrival_soc = if powered_energy.is_finite() {
-                self.battery.soc_after_from(s.soc, powered_energy)
+                self.battery.soc_after_energy(s.soc, powered_energy)
             } else {
                 f64::NEG_INFINITY
             };
@@ -343,34 +343,5 @@ impl<'a> Reach<'a> {
             glide_footprint_m: glide_fp,
             powered_footprint_m: power_fp,
         }
-    }
-}
-
-impl BatteryEstimate {
-    /// Open-circuit energy between two charges (0 when `soc_to ≥ soc_from`), J.
-    pub fn energy_between_j(&self, soc_from: f64, soc_to: f64) -> f64 {
-        if soc_to >= soc_from {
-            return 0.0;
-        }
-        let n = 200;
-        let ds = (soc_from - soc_to) / n as f64;
-        (0..n)
-            .map(|i| {
-                let s = soc_to + (i as f64 + 0.5) * ds;
-                let x = (s * 100.0).clamp(0.0, 100.0);
-                let k = (x.floor() as usize).min(99);
-                let v = self.ocv_v[k] + (x - k as f64) * (self.ocv_v[k + 1] - self.ocv_v[k]);
-                v * self.capacity_ah * 3600.0 * ds
-            })
-            .sum()
-    }
-
-    /// The charge after `energy_j` (open-circuit) from `soc_from`.
-    pub fn soc_after_from(&self, soc_from: f64, energy_j: f64) -> f64 {
-        let b = BatteryEstimate {
-            initial_soc: soc_from,
-            ..self.clone()
-        };
-        b.soc_after(energy_j, 0.0)
     }
 }

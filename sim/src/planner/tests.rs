@@ -9,9 +9,13 @@ use super::performance::PerformanceTable;
 use super::reach::{Field, Reach, ReachOptions, ReachState};
 use super::terrain_need::{FnHeights, Heights};
 use super::*;
+use crate::atmosphere::Atmosphere;
+use crate::frames::LocalFrame;
 use crate::powertrain::electric_chain::{ChainInit, ElectricChain};
 use crate::test_support::repo_root;
 use crate::units::kt_to_mps;
+use crate::validation::steady::SteadyModel;
+use crate::wind::SteadyWind;
 
 const LAT0: f64 = 34.0;
 const LON0: f64 = -118.0;
@@ -80,12 +84,7 @@ fn one_route() -> PlanOptions {
 }
 
 fn points(inputs: &PlanInputs, r: &PlannedRoute) -> Vec<(f64, f64)> {
-    let mut p = vec![
-        inputs
-            .env
-            .frame
-            .en_from_latlon(inputs.from.lat_deg, inputs.from.lon_deg),
-    ];
+    let mut p = vec![inputs.start_m()];
     p.extend(r.legs.iter().map(|l| l.to_m));
     p
 }
@@ -370,8 +369,8 @@ fn the_battery_estimate_follows_charge_counting() {
     // terminal voltage
     let (p, t) = (20_000.0, 600.0);
     let soc = b.soc_after_profile(&[(p, t)]);
-    let v_ocv = b.ocv_v[100];
-    let lower = p * t / (v_ocv * b.capacity_ah * 3600.0);
+    let v_ocv = b.pack.ocv_at(1.0);
+    let lower = p * t / (v_ocv * b.pack.capacity_ah() * 3600.0);
     assert!(
         1.0 - soc > lower,
         "ΔSOC {} ≤ the no-loss bound {lower}",
