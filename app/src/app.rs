@@ -215,7 +215,7 @@ impl StudioApp {
             Err(e @ SceneError::Invalid { .. }) => {
                 // Parses but fails a range/consistency check: open it so it can be fixed; the
                 // problem is shown (and marked) by the live validation.
-                match std::fs::read_to_string(path)
+                match voltwake_sim::input_file::read_text(path)
                     .map_err(|e| e.to_string())
                     .and_then(|t| toml::from_str(&t).map_err(|e| e.to_string()))
                 {

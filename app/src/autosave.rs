@@ -46,7 +46,7 @@ pub struct Recovery {
 impl Recovery {
     /// Parse the recovered scene (syntax and types only: unfinished work may not validate).
     pub fn load(&self) -> Result<Scene, String> {
-        let text = std::fs::read_to_string(&self.scene_file)
+        let text = voltwake_sim::input_file::read_text(&self.scene_file)
             .map_err(|e| format!("{}: {e}", self.scene_file.display()))?;
         toml::from_str(&text).map_err(|e| format!("{}: {e}", self.scene_file.display()))
     }
@@ -104,6 +104,9 @@ impl Autosave {
     pub fn write(&mut self, doc: &Document) {
         let r = (|| -> Result<(), String> {
             let text = doc.to_toml()?;
+            // the recovery folder is ours (outputs never create folders on their own)
+            let rec = self.scene_file.parent().unwrap_or(&self.dir);
+            std::fs::create_dir_all(rec).map_err(|e| format!("{}: {e}", rec.display()))?;
             voltwake_sim::assets::write_atomic(&self.scene_file, text.as_bytes())
                 .map_err(|e| format!("{}: {e}", self.scene_file.display()))?;
             let meta = Meta {
@@ -152,7 +155,7 @@ pub fn find_recoverable(dir: &Path) -> Vec<Recovery> {
         if p.extension().is_none_or(|x| x != "json") {
             continue;
         }
-        let Ok(text) = std::fs::read_to_string(&p) else {
+        let Ok(text) = voltwake_sim::input_file::read_text(&p) else {
             continue;
         };
         let Ok(meta) = serde_json::from_str::<Meta>(&text) else {

@@ -8,9 +8,15 @@ use voltwake_sim::runner::Simulation;
 use voltwake_sim::scenario::LoadedScene;
 use voltwake_sim::vehicle::BuildError;
 
-/// Build a runnable simulation from a scene (the CLI's builder).
+/// Build a runnable simulation from a scene (the CLI's builder), refused as `voltwake run`
+/// refuses it when its work is over the default budget.
 pub fn build(scene: &LoadedScene) -> Result<Box<dyn Simulation>, String> {
-    voltwake_sim::vehicle::build(scene).map_err(|e| e.to_string())
+    let sim = voltwake_sim::vehicle::build(scene).map_err(|e| e.to_string())?;
+    let estimate = voltwake_sim::work_budget::estimate(sim.as_ref());
+    voltwake_sim::work_budget::WorkBudget::default()
+        .check(&estimate, false, true)
+        .map_err(|e| e.to_string())?;
+    Ok(sim)
 }
 
 /// What the simulator's builder says about a segment of the scene: `(segment index, reason)`

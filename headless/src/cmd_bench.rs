@@ -127,14 +127,16 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
     if args.vs_jsbsim {
         let out = vs_jsbsim::run(&scenes[0], args)?;
         if let Some(p) = &args.json {
-            voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())?;
+            voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())
+                .with_context(|| format!("cannot write {}", p.display()))?;
         }
         return Ok(out);
     }
     if args.planner {
         let out = bench_planner(args.repeat.max(1))?;
         if let Some(p) = &args.json {
-            voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())?;
+            voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())
+                .with_context(|| format!("cannot write {}", p.display()))?;
         }
         return Ok(out);
     }
@@ -190,7 +192,8 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
         },
     });
     if let Some(p) = &args.json {
-        voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())?;
+        voltwake_sim::assets::write_atomic(p, serde_json::to_string_pretty(&out)?.as_bytes())
+            .with_context(|| format!("cannot write {}", p.display()))?;
     }
     Ok(out)
 }
@@ -506,7 +509,8 @@ fn bench_planner(repeat: usize) -> Result<serde_json::Value> {
     voltwake_sim::assets::write_atomic(
         &scene_path,
         scene.to_toml().map_err(anyhow::Error::msg)?.as_bytes(),
-    )?;
+    )
+    .with_context(|| format!("cannot write {}", scene_path.display()))?;
     let l = voltwake_sim::scenario::load_scene(&scene_path)?;
     let t_fly = Instant::now();
     let full = voltwake_sim::planner::scene_out::refly(&l).map_err(anyhow::Error::msg)?;

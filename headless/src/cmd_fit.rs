@@ -5,7 +5,7 @@
 
 use anyhow::{Context, Result};
 use std::path::PathBuf;
-use voltwake_sim::mission::surrogate::{FitOptions, RowFilter, SurrogateModel, fit_csv};
+use voltwake_sim::mission::surrogate::{FitBudget, FitOptions, RowFilter, SurrogateModel, fit_csv};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct FitArgs {
@@ -27,6 +27,13 @@ pub struct FitArgs {
     /// e.g. `--where torque_nm>0` to leave out motor-off rows; repeat for several.
     #[arg(long = "where", value_name = "COLUMN>VALUE")]
     pub filters: Vec<String>,
+    /// Work budget of the decomposition, 10⁹ floating-point operations (a fit over it is
+    /// refused before it starts, with its estimate).
+    #[arg(long, default_value_t = FitBudget::default().max_gflop)]
+    pub max_gflop: f64,
+    /// Memory budget of the least-squares matrices, MiB.
+    #[arg(long, default_value_t = FitBudget::default().max_memory_bytes >> 20)]
+    pub max_memory_mb: u64,
     /// Model file to write.
     #[arg(long, value_name = "model.json")]
     pub out: PathBuf,
@@ -45,6 +52,10 @@ pub fn run(args: &FitArgs) -> Result<SurrogateModel> {
             .iter()
             .map(|f| RowFilter::parse(f))
             .collect::<Result<_, _>>()?,
+        budget: FitBudget {
+            max_gflop: args.max_gflop,
+            max_memory_bytes: args.max_memory_mb.saturating_mul(1 << 20),
+        },
     };
     let model = fit_csv(&args.logs, &opts)?;
     model

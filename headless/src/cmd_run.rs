@@ -6,8 +6,9 @@ use voltwake_sim::recorder::rerun_rec::{RerunRecorder, RerunSink};
 use voltwake_sim::recorder::{CsvRecorder, MultiRecorder, Recorder};
 use voltwake_sim::runner::{RunControl, RunReport};
 use voltwake_sim::scenario::{LoadedScene, apply_overrides, parse_set};
+use voltwake_sim::work_budget::WorkBudget;
 
-#[derive(clap::Args, Debug, Clone, Default)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct RunArgs {
     /// Scene file (default: the embedded default scene, scenes/kvny_ktoa.toml).
     pub scene: Option<PathBuf>,
@@ -32,9 +33,55 @@ pub struct RunArgs {
     /// Override a scene field, e.g. `--set atmosphere.isa_delta_c=25`.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Work budget: integration steps to the scene's time limit (a run over it is refused
+    /// before it starts, with its estimate).
+    #[arg(long, value_name = "N", default_value_t = WorkBudget::default().max_ticks)]
+    pub max_ticks: u64,
+    /// Work budget: memory of the recorded series, MiB.
+    #[arg(long, value_name = "MiB", default_value_t = WorkBudget::default().max_memory_bytes >> 20)]
+    pub max_memory_mb: u64,
+    /// Disk budget of the recording, MiB: estimated before the run, and a recording that grows
+    /// past it stops the run there, complete up to that moment.
+    #[arg(long, value_name = "MiB", default_value_t = WorkBudget::default().max_recording_bytes >> 20)]
+    pub max_rrd_mb: u64,
+    /// Create missing parent folders of --save, --metrics and --csv (otherwise an error).
+    #[arg(long)]
+    pub mkdir: bool,
     /// Print less.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+impl Default for RunArgs {
+    /// What `voltwake run` takes with no options (the default budgets included).
+    fn default() -> Self {
+        let budget = WorkBudget::default();
+        Self {
+            scene: None,
+            save: None,
+            spawn: false,
+            connect: None,
+            no_record: false,
+            metrics: None,
+            csv: None,
+            set: Vec::new(),
+            max_ticks: budget.max_ticks,
+            max_memory_mb: budget.max_memory_bytes >> 20,
+            max_rrd_mb: budget.max_recording_bytes >> 20,
+            mkdir: false,
+            quiet: false,
+        }
+    }
+}
+
+impl RunArgs {
+    pub fn budget(&self) -> WorkBudget {
+        WorkBudget {
+            max_ticks: self.max_ticks,
+            max_memory_bytes: self.max_memory_mb.saturating_mul(1 << 20),
+            max_recording_bytes: self.max_rrd_mb.saturating_mul(1 << 20),
+        }
+    }
 }
 
 /// Load a scene with `--set` overrides applied.
@@ -82,11 +129,43 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
             PathBuf::from("out").join(format!("{stem}.rrd")),
         ))
     };
-    if let Some(RerunSink::Save(p)) = &sink
-        && let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty())
+    // Output folders: the default `out/` is ours to create; a folder the user named is created
+    // only with --mkdir.
+    let default_save = args.save.is_none() && matches!(sink, Some(RerunSink::Save(_)));
+    let explicit = [
+        args.save.as_deref(),
+        args.metrics.as_deref(),
+        args.csv.as_deref(),
+    ];
+    let defaulted = match (&sink, default_save) {
+        (Some(RerunSink::Save(p)), true) => Some(p.as_path()),
+        _ => None,
+    };
+    for (p, create) in explicit
+        .into_iter()
+        .flatten()
+        .map(|p| (p, args.mkdir))
+        .chain(defaulted.map(|p| (p, true)))
     {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) else {
+            continue;
+        };
+        if create {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        } else if !dir.is_dir() {
+            bail!(
+                "{}: the folder {} does not exist (create it, or pass --mkdir)",
+                p.display(),
+                dir.display()
+            );
+        }
     }
+    // The work, before anything is opened or allocated.
+    let estimate = voltwake_sim::work_budget::estimate(sim.as_ref());
+    args.budget()
+        .check(&estimate, args.csv.is_some(), sink.is_some())
+        .with_context(|| format!("{}: refused before the run", scene_path.display()))?;
     // what an earlier run that was killed (SIGKILL, power loss) left beside the outputs
     let outputs = [
         match &sink {
@@ -106,13 +185,16 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
     }
     let mut rerun = match &sink {
         Some(s) => Some({
-            let r = RerunRecorder::new(
+            let mut r = RerunRecorder::new(
                 s,
                 &voltwake_sim::recorder::scene_recording_id(&loaded.scene),
             )
             .context("cannot open the Rerun recording")?;
             r.send_recording_name(&loaded.scene.name)
                 .context("cannot write the recording's name")?;
+            if matches!(s, RerunSink::Save(_)) {
+                r.max_bytes = args.budget().max_recording_bytes;
+            }
             r
         }),
         None => None,

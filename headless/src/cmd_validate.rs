@@ -1,8 +1,10 @@
 //! `voltwake validate SCENE|DIR...`: parse, validate and build each scene (assets load, every
-//! segment trims at its planned conditions) without running it.
+//! segment trims at its planned conditions, the run fits the default work budget) without
+//! running it.
 
 use anyhow::Result;
 use std::path::PathBuf;
+use voltwake_sim::work_budget::WorkBudget;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ValidateArgs {
@@ -21,6 +23,11 @@ pub fn run(args: &ValidateArgs) -> Result<usize> {
             .and_then(|l| {
                 let mut sim = voltwake_sim::vehicle::build(&l).map_err(anyhow::Error::from)?;
                 sim.preflight()
+                    .map_err(|m| anyhow::anyhow!("{}: {m}", p.display()))?;
+                // what `run` would refuse with its default budget (its flags raise it)
+                let estimate = voltwake_sim::work_budget::estimate(sim.as_ref());
+                WorkBudget::default()
+                    .check(&estimate, false, true)
                     .map_err(|m| anyhow::anyhow!("{}: {m}", p.display()))
             });
         match result {

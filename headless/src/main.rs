@@ -147,7 +147,8 @@ fn run_cli() -> Result<()> {
         Command::Schema { out } => {
             let text = serde_json::to_string_pretty(&voltwake_sim::scenario::json_schema())? + "\n";
             match out {
-                Some(p) => voltwake_sim::assets::write_atomic(&p, text.as_bytes())?,
+                Some(p) => voltwake_sim::assets::write_atomic(&p, text.as_bytes())
+                    .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", p.display()))?,
                 None => print!("{text}"),
             }
         }

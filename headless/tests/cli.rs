@@ -286,3 +286,60 @@ fn connect_to_a_closed_port_fails_within_seconds() {
     );
     assert!(secs < 30.0, "took {secs} s");
 }
+
+/// Issue 14: a recording that grows past its disk budget stops the run there, exit 2, and the
+/// file it leaves is a complete recording of the run up to that moment (the viewer's own
+/// `rrd verify` reads it when the viewer is installed); a folder the user named is created only
+/// with `--mkdir`.
+#[test]
+fn recording_over_its_disk_budget_stops_the_run_with_a_complete_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("new/folder/run.rrd");
+    let args = |extra: &[&str]| {
+        let mut a = vec![
+            "run".to_owned(),
+            "scenes/local_training.toml".to_owned(),
+            "-q".to_owned(),
+            // 60 s of flight: the series are estimated well under 1 MiB before the run, the
+            // terrain mesh and the flight then pass it
+            "--set".to_owned(),
+            "sim.max_time_s=60".to_owned(),
+            "--save".to_owned(),
+            rrd.display().to_string(),
+            "--max-rrd-mb".to_owned(),
+            "1".to_owned(),
+        ];
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |a: Vec<String>| voltwake(&a.iter().map(String::as_str).collect::<Vec<_>>(), &repo());
+    let o = run(args(&[]));
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("does not exist") && t.contains("--mkdir"), "{t}");
+    assert!(
+        !dir.path().join("new").exists(),
+        "no folder made without --mkdir"
+    );
+
+    let o = run(args(&["--mkdir"]));
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("disk budget of 1.0 MiB"), "{t}");
+    let size = std::fs::metadata(&rrd).unwrap().len();
+    // stopped at the first flush past 1 MiB
+    assert!(size > 1 << 20, "{size} bytes");
+    let partials: Vec<_> = std::fs::read_dir(rrd.parent().unwrap())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains(".partial-"))
+        .collect();
+    assert!(partials.is_empty());
+    if let Ok(v) = std::process::Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(&rrd)
+        .output()
+    {
+        assert!(v.status.success(), "{}", text(&v));
+    }
+}

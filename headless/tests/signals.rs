@@ -16,6 +16,10 @@ fn start(out: &Path) -> Child {
             "scenes/kvny_ktoa.toml",
             "--set",
             "sim.dt_s=0.0005",
+            // 86 M steps to the 12 h time limit (the mission ends at 2.2 M): over the default
+            // work budget, which this run raises on purpose
+            "--max-ticks",
+            "100000000",
             "-q",
             "--save",
         ])

@@ -40,7 +40,7 @@ pub enum AssetError {
 /// keys that `T` does not know are rejected only if `T` says so (`deny_unknown_fields`).
 pub fn load_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, AssetError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| AssetError::Io {
+    let text = crate::input_file::read_text(path).map_err(|source| AssetError::Io {
         file: file.clone(),
         source,
     })?;
@@ -86,21 +86,20 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(
 /// Write a file atomically: write a temporary file beside it, flush and fsync, then rename over
 /// the target. A crash or an error never leaves a half-written file under `path`, and an error
 /// (a full disk) leaves no temporary file either. A target that exists and is not a regular file
-/// (a directory, a device such as `/dev/full`, a FIFO, a symbolic link) is refused, never replaced.
+/// (a directory, a device such as `/dev/full`, a FIFO, a symbolic link) is refused, never replaced,
+/// and a missing parent folder is an error (the caller creates it where the user asked for it).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    // The messages leave the path to the caller's context, which names it.
     if let Ok(m) = std::fs::symlink_metadata(path) {
         let t = m.file_type();
-        if !t.is_file() {
-            let what = if t.is_dir() {
-                "a directory"
-            } else if t.is_symlink() {
-                "a symbolic link"
-            } else {
-                "a device, FIFO or socket"
-            };
+        let what = if t.is_symlink() {
+            Some("a symbolic link")
+        } else {
+            crate::input_file::not_regular(t)
+        };
+        if let Some(what) = what {
             return Err(std::io::Error::other(format!(
-                "{}: exists and is {what}, not a regular file: refusing to replace it",
-                path.display()
+                "it exists and is {what}, not a regular file: refusing to replace it"
             )));
         }
     }
@@ -108,7 +107,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
+    if !dir.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!(
+                "the folder {} does not exist (outputs never create folders silently)",
+                dir.display()
+            ),
+        ));
+    }
     let (tmp_path, mut f) = tempfile_in(dir, path)?;
     let written = f.write_all(bytes).and_then(|()| f.sync_all());
     drop(f);
@@ -234,7 +241,7 @@ mod tests {
         let dir_target = d.path().join("out.json");
         std::fs::create_dir(&dir_target).unwrap();
         let e = write_atomic(&dir_target, b"x").unwrap_err().to_string();
-        assert!(e.contains("out.json") && e.contains("a directory"), "{e}");
+        assert!(e.contains("a directory"), "{e}");
         assert!(dir_target.is_dir());
         let real = d.path().join("real.txt");
         std::fs::write(&real, b"keep").unwrap();
@@ -249,6 +256,12 @@ mod tests {
                 .is_symlink()
         );
         assert_eq!(std::fs::read(&real).unwrap(), b"keep");
+        // a missing folder is an error, not created
+        let e = write_atomic(&d.path().join("no/such/out.json"), b"x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("does not exist"), "{e}");
+        assert!(!d.path().join("no").exists());
         // Nothing was left beside them.
         let names: Vec<String> = std::fs::read_dir(d.path())
             .unwrap()

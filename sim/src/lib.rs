@@ -10,13 +10,14 @@
 pub mod airframe;
 pub mod airwake;
 pub mod assets;
-
 pub mod atmosphere;
 pub mod control;
 pub mod events;
 pub mod frames;
+pub mod input_file;
 pub mod integrate;
 pub mod lbm;
+pub mod linalg;
 pub mod metrics;
 pub mod mission;
 pub mod planner;
@@ -35,3 +36,4 @@ pub mod units;
 pub mod validation;
 pub mod vehicle;
 pub mod wind;
+pub mod work_budget;

@@ -27,6 +27,9 @@ pub enum Outcome {
     Untrimmable { t_s: f64, what: String },
     /// Stopped on request (the editor's Cancel, Ctrl-C).
     Cancelled { t_s: f64 },
+    /// Stopped because an output reached its budget (the recording's disk budget): what was
+    /// recorded up to here is complete and kept.
+    OutputLimit { t_s: f64, what: String },
 }
 
 impl Outcome {
@@ -39,7 +42,8 @@ impl Outcome {
             | Outcome::LeftDomain { t_s, .. }
             | Outcome::EnergyExhausted { t_s, .. }
             | Outcome::Diverged { t_s, .. }
-            | Outcome::Untrimmable { t_s, .. } => *t_s,
+            | Outcome::Untrimmable { t_s, .. }
+            | Outcome::OutputLimit { t_s, .. } => *t_s,
         }
     }
     /// The level of the outcome's event: completion is routine, a physical end (terrain,
@@ -50,7 +54,8 @@ impl Outcome {
             Outcome::Completed { .. } | Outcome::Cancelled { .. } => Level::Info,
             Outcome::TimeLimit { .. }
             | Outcome::LeftDomain { .. }
-            | Outcome::EnergyExhausted { .. } => Level::Warn,
+            | Outcome::EnergyExhausted { .. }
+            | Outcome::OutputLimit { .. } => Level::Warn,
             Outcome::Crashed { .. } | Outcome::Diverged { .. } | Outcome::Untrimmable { .. } => {
                 Level::Error
             }
@@ -77,6 +82,7 @@ impl Outcome {
             Outcome::Diverged { t_s, what } => format!("diverged at t = {t_s:.3} s: {what}"),
             Outcome::Untrimmable { t_s, what } => format!("stopped at t = {t_s:.1} s: {what}"),
             Outcome::Cancelled { t_s } => format!("cancelled at t = {t_s:.1} s"),
+            Outcome::OutputLimit { t_s, what } => format!("stopped at t = {t_s:.1} s: {what}"),
         }
     }
 }
@@ -190,6 +196,13 @@ pub fn run(
                 if let Some(c) = control {
                     c.sim_time_ms
                         .store((clock.t_s() * 1000.0) as u64, Ordering::Relaxed);
+                }
+                if !end && let Some(what) = sinks.stop_requested() {
+                    outcome = Outcome::OutputLimit {
+                        t_s: clock.t_s(),
+                        what,
+                    };
+                    break;
                 }
             }
             if let Step::End(o) = step {

@@ -1,5 +1,6 @@
 //! Unit conversions, used only where a file or a user speaks in non-SI units
-//! (`airspeed_kias`, `alt_ft`, `climb_rate_fpm`). Inside the code everything is SI.
+//! (`airspeed_kias`, `alt_ft`, `climb_rate_fpm`). Inside the code everything is SI. Also how a
+//! value is written in an error message ([`number_text`]).
 
 /// Standard gravity, m/s² (ISO 2533, exact).
 pub const G0_MPS2: f64 = 9.806_65;
@@ -66,5 +67,31 @@ mod tests {
         assert!((rpm_to_rad_s(2500.0) - 261.799_387_8).abs() < 1e-6);
         // 5800 lb = 2630.8 kg
         assert!((5800.0 * KG_PER_LB - 2630.836).abs() < 1e-3);
+    }
+}
+
+/// A value as an error message shows it: plain for everyday magnitudes, in exponent form when
+/// plain would run to dozens of digits (`1e308`, not 309 digits; `1e-20`, not 0.00000…).
+pub fn number_text(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod number_text_tests {
+    #[test]
+    fn extreme_values_are_short() {
+        use super::number_text;
+        assert_eq!(number_text(1e308), "1e308");
+        assert_eq!(number_text(-2.5e-20), "-2.5e-20");
+        assert_eq!(number_text(4294967296.0), "4.294967296e9");
+        assert_eq!(number_text(60000.0), "60000");
+        assert_eq!(number_text(0.05), "0.05");
+        assert_eq!(number_text(0.0), "0");
+        assert_eq!(number_text(f64::NAN), "NaN");
     }
 }

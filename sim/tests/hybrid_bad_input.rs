@@ -157,3 +157,56 @@ fn segment_field_errors_name_the_field() {
     .to_string();
     assert!(e.contains("reciprocal_of"), "{e}");
 }
+
+/// Issue 14: an engine `stroke_mm = 1e308` passed the positivity check and the Willans fit
+/// looped forever on infinite piston speeds. Each implausible engine value is refused by field
+/// name within a moment, and a fit handed non-finite test points refuses instead of iterating.
+#[test]
+fn implausible_engine_values_are_refused_by_field_without_hanging() {
+    use voltwake_sim::powertrain::engine::{
+        EngineGeometry, EngineTestPoint, fit_willans, load_engine_asset,
+    };
+    let d = tempfile::tempdir().unwrap();
+    let src =
+        std::fs::read_to_string(repo_root().join("assets/components/engine_si41_gasoline.toml"))
+            .unwrap();
+    assert!(
+        load_engine_asset(&repo_root().join("assets/components/engine_si41_gasoline.toml")).is_ok()
+    );
+    for (from, to, field) in [
+        ("stroke_mm = 77.0", "stroke_mm = 1e308", "stroke_mm"),
+        (
+            "displacement_l = 0.993",
+            "displacement_l = 1e300",
+            "displacement_l",
+        ),
+        ("stroke_mm = 77.0", "stroke_mm = 0.0", "stroke_mm"),
+    ] {
+        assert!(src.contains(from));
+        let p = d.path().join("engine.toml");
+        std::fs::write(&p, src.replacen(from, to, 1)).unwrap();
+        let t0 = std::time::Instant::now();
+        let e = load_engine_asset(&p).err().unwrap().to_string();
+        assert!(
+            e.contains(&format!("field `{field}`")) && e.contains("engine.toml"),
+            "{e}"
+        );
+        assert!(t0.elapsed().as_secs_f64() < 2.0);
+    }
+    let geometry = EngineGeometry {
+        displacement_m3: 1e-3,
+        stroke_m: 1e305,
+        revs_per_cycle: 2.0,
+    };
+    let points: Vec<EngineTestPoint> = (0..9)
+        .map(|i| EngineTestPoint {
+            speed_rad_s: 200.0 + 50.0 * (i / 3) as f64,
+            torque_nm: 20.0 + 20.0 * (i % 3) as f64,
+            fuel_kg_s: 1e-3 * (1 + i) as f64,
+        })
+        .collect();
+    let e = fit_willans(&points, &geometry, 43e6)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("non-finite"), "{e}");
+}

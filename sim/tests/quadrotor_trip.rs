@@ -227,7 +227,7 @@ fn normalisation_study_and_plot() {
         .map(|(label, topo)| {
             normalise_and_discharge(
                 &label,
-                &sim.power_history,
+                sim.power_history(),
                 sim.cruise_power_w,
                 &cell,
                 topo,

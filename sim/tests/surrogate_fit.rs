@@ -3,7 +3,8 @@
 
 use rand::{Rng, SeedableRng};
 use voltwake_sim::mission::surrogate::{
-    FitOptions, RowFilter, SurrogateModel, fit_csv, read_columns_str, rows_needed, split_rows,
+    FitBudget, FitOptions, RowFilter, SurrogateModel, fit_csv, read_columns_str, rows_needed,
+    split_rows,
 };
 
 fn opts(inputs: &[&str], output: &str, degree: u32) -> FitOptions {
@@ -13,6 +14,7 @@ fn opts(inputs: &[&str], output: &str, degree: u32) -> FitOptions {
         degree,
         seed: 3,
         filters: Vec::new(),
+        budget: Default::default(),
     }
 }
 
@@ -267,4 +269,49 @@ fn bad_logs_are_clear_errors() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("row 1") && e.contains("column `b`"), "{e}");
+}
+
+/// Issue 14: 16 inputs at degree 6 asked for a 44.8 GB matrix and aborted; 10 inputs at
+/// degree 5 on a long log ran past 600 s. The work (C(22, 6) = 74,613 terms: at least 74,613
+/// training rows, so ≥ 8·(2·74,613² + 74,613²) bytes ≈ 124 GiB) is estimated from the options and
+/// refused before the log is even opened; a fit within the budget runs; the flags are named.
+#[test]
+fn fits_over_the_work_budget_are_refused_before_reading_the_log() {
+    let names: Vec<String> = (0..16).map(|i| format!("x{i}")).collect();
+    let refs: Vec<&str> = names.iter().map(|s| s.as_str()).collect();
+    let missing = std::path::Path::new("/nonexistent/logs.csv");
+    let t0 = std::time::Instant::now();
+    let e = fit_csv(missing, &opts(&refs, "y", 6))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("74613 terms") && e.contains("GiB") && e.contains("--max-gflop"),
+        "{e}"
+    );
+    assert!(t0.elapsed().as_secs_f64() < 1.0);
+    let (gflop, bytes) = voltwake_sim::mission::surrogate::fit_work(100_000, 3003);
+    // 4·1e5·3003² + 22·3003³ = 3.607e12 + 0.596e12 operations
+    assert!((gflop - 4203.4).abs() < 1.0, "{gflop}");
+    assert_eq!(bytes, 8 * (2 * 100_000 * 3003 + 3003 * 3003 + 100_000));
+
+    // A small fit passes the default budget and fails a budget set below its own estimate.
+    let dir = tempfile::tempdir().unwrap();
+    let text: String = (0..60).fold(String::from("a,b,y\n"), |mut s, i| {
+        let (a, b) = (i as f64, ((i * 7) % 11) as f64);
+        s.push_str(&format!("{a},{b},{}\n", 1.0 + a - 0.5 * b + 0.1 * a * b));
+        s
+    });
+    let p = write(dir.path(), "logs.csv", &text);
+    assert!(fit_csv(&p, &opts(&["a", "b"], "y", 2)).is_ok());
+    let mut tight = opts(&["a", "b"], "y", 2);
+    // 6 terms: 5.6e-6 GFLOP on the fewest rows (6, passes), 1.12e-5 on the 45 training rows
+    tight.budget = FitBudget {
+        max_gflop: 8e-6,
+        ..FitBudget::default()
+    };
+    let e = fit_csv(&p, &tight).unwrap_err().to_string();
+    assert!(
+        e.contains("6 terms") && e.contains("45 training rows"),
+        "{e}"
+    );
 }

@@ -236,6 +236,7 @@ fn surrogate_scene_reproduces_the_physics_final_soc_of_an_unseen_mission() {
             filters: filter
                 .map(|f| vec![RowFilter::parse(f).unwrap()])
                 .unwrap_or_default(),
+            budget: Default::default(),
         };
         let m = fit_csv(&logs, &opts).unwrap();
         println!("  {:<36} {}", field, m.summary());

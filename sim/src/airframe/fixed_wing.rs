@@ -255,8 +255,9 @@ impl AirframeParams {
                 return Err((
                     format!("aero.{name}"),
                     format!(
-                        "{v} is outside ±{AERO_COEFFICIENT_LIMIT} (a stability or control \
-                         derivative, per rad or nondimensional)"
+                        "{} is outside ±{AERO_COEFFICIENT_LIMIT} (a stability or control \
+                         derivative, per rad or nondimensional)",
+                        crate::units::number_text(v)
                     ),
                 ));
             }
@@ -290,7 +291,7 @@ mod tests {
         bad.aero.cl_alpha = 4_294_967_296.0;
         let (field, msg) = bad.validate().unwrap_err();
         assert_eq!(field, "aero.cl_alpha");
-        assert!(msg.contains("4294967296"), "{msg}");
+        assert!(msg.contains("4.294967296e9 is outside ±200"), "{msg}");
         let mut bad = af;
         bad.aero.cn_r = f64::NAN;
         assert_eq!(bad.validate().unwrap_err().0, "aero.cn_r");

@@ -115,7 +115,7 @@ impl AirwakeTable {
 
     /// Read and validate a table.
     pub fn load(path: &Path) -> Result<AirwakeTable, AirwakeError> {
-        let f = std::fs::File::open(path).map_err(|e| AirwakeError::Io {
+        let f = crate::input_file::open_regular(path).map_err(|e| AirwakeError::Io {
             path: path.display().to_string(),
             source: e,
         })?;

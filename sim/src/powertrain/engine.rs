@@ -179,7 +179,9 @@ impl WillansCoefficients {
         // stable form of the smaller root of e1·x² − e0·x + c = 0
         Some(2.0 * c / (e0 + disc.sqrt()))
     }
-    fn as_array(&self) -> [f64; 7] {
+    /// The field names, in the order of `as_array`.
+    pub const FIELDS: [&'static str; 7] = ["e00", "e01", "e02", "e10", "e11", "pmloss0", "pmloss2"];
+    pub(crate) fn as_array(&self) -> [f64; 7] {
         [
             self.e00,
             self.e01,
@@ -277,7 +279,8 @@ pub fn fit_willans(
             c /= norm;
         }
     }
-    let svd = a.clone().svd(true, true);
+    let svd =
+        crate::linalg::svd_checked(a.clone()).map_err(|e| EngineError::Data(e.to_string()))?;
     let smax = svd.singular_values.max();
     let rank = svd.rank(smax * 1e-10);
     if rank < 7 {
@@ -571,7 +574,7 @@ pub fn polyfit(xs: &[f64], ys: &[f64], deg: usize) -> Option<(Vec<f64>, f64)> {
     }
     let a = DMatrix::from_fn(n, deg + 1, |i, j| xs[i].powi(j as i32));
     let y = DVector::from_column_slice(ys);
-    let svd = a.clone().svd(true, true);
+    let svd = crate::linalg::svd_checked(a.clone()).ok()?;
     let x = svd.solve(&y, 1e-14).ok()?;
     let resid = &a * &x - &y;
     let mean = y.mean();

@@ -146,6 +146,11 @@ pub trait Recorder {
     fn finish(&mut self) -> Result<(), RecorderError> {
         Ok(())
     }
+    /// Why the run should stop now (an output reached its budget); asked after every output
+    /// tick.
+    fn stop_requested(&self) -> Option<String> {
+        None
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -216,6 +221,9 @@ impl Recorder for MultiRecorder<'_> {
             s.finish()?;
         }
         Ok(())
+    }
+    fn stop_requested(&self) -> Option<String> {
+        self.sinks.iter().find_map(|s| s.stop_requested())
     }
 }
 

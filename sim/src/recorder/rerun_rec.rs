@@ -37,6 +37,12 @@ pub struct RerunRecorder {
     error: Option<String>,
     pub flush_every_s: f64,
     pub trail_every_s: f64,
+    /// Disk budget of a saved recording, bytes: when what was logged (or the file) passes it,
+    /// [`Recorder::stop_requested`] asks the runner to stop, and the file closes complete.
+    pub max_bytes: u64,
+    /// Bytes handed to the stream so far (samples, poses, trails, static geometry).
+    bytes_logged: u64,
+    stop: Option<String>,
 }
 
 impl std::fmt::Debug for RerunRecorder {
@@ -105,6 +111,9 @@ impl RerunRecorder {
             error: None,
             flush_every_s: 10.0,
             trail_every_s: 1.0,
+            max_bytes: u64::MAX,
+            bytes_logged: 0,
+            stop: None,
         })
     }
 
@@ -120,6 +129,7 @@ impl RerunRecorder {
             if t.is_empty() {
                 continue;
             }
+            self.bytes_logged = self.bytes_logged.saturating_add(16 * t.len() as u64);
             let times = rerun::TimeColumn::new_duration_secs("sim_time", t);
             match rerun::Scalars::new(v).columns_of_unit_batches() {
                 Ok(cols) => {
@@ -141,6 +151,7 @@ impl RerunRecorder {
             .collect();
         for (path, pts) in trails {
             if pts.len() >= 2 {
+                self.bytes_logged = self.bytes_logged.saturating_add(12 * pts.len() as u64);
                 let r = self.rec.log(
                     path.as_str(),
                     &rerun::LineStrips3D::new([pts])
@@ -165,7 +176,33 @@ fn f32x3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
 
+impl RerunRecorder {
+    /// After a flush: has the saved recording (what was logged, or the file itself, whichever
+    /// is larger) reached its disk budget?
+    fn check_budget(&mut self) {
+        if self.stop.is_some() || self.max_bytes == u64::MAX {
+            return;
+        }
+        let on_disk = self
+            .save
+            .as_ref()
+            .and_then(|(tmp, _)| std::fs::metadata(tmp).ok())
+            .map_or(0, |m| m.len());
+        let size = self.bytes_logged.max(on_disk);
+        if size > self.max_bytes {
+            self.stop = Some(format!(
+                "the recording reached its disk budget of {} (raise it with --max-rrd-mb); it \
+                 holds the run up to here",
+                crate::input_file::human_bytes(self.max_bytes)
+            ));
+        }
+    }
+}
+
 impl Recorder for RerunRecorder {
+    fn stop_requested(&self) -> Option<String> {
+        self.stop.clone()
+    }
     fn set_time(&mut self, t_s: f64) {
         self.t_s = t_s;
         self.rec.set_duration_secs("sim_time", t_s);
@@ -173,6 +210,7 @@ impl Recorder for RerunRecorder {
             self.flush_scalars();
             self.log_trails();
             self.last_flush_s = t_s;
+            self.check_budget();
         }
     }
     fn scalar(&mut self, path: &str, value: f64) {
@@ -184,6 +222,7 @@ impl Recorder for RerunRecorder {
         e.1.push(value);
     }
     fn pose(&mut self, path: &str, pos: [f64; 3], q: [f64; 4]) {
+        self.bytes_logged = self.bytes_logged.saturating_add(64);
         let r = self.rec.log(
             path,
             &rerun::Transform3D::from_translation_rotation(
@@ -223,6 +262,11 @@ impl Recorder for RerunRecorder {
                     .map(|c| rerun::Color::from_unmultiplied_rgba(c[0], c[1], c[2], c[3])),
             );
         }
+        self.bytes_logged = self.bytes_logged.saturating_add(
+            12 * mesh.positions_enu_m.len() as u64
+                + 12 * mesh.triangles.len() as u64
+                + 4 * mesh.colors_rgba.len() as u64,
+        );
         let r = self.rec.log_static(path, &m);
         self.note(r);
     }
@@ -280,6 +324,7 @@ impl Recorder for RerunRecorder {
         self.note(r);
     }
     fn static_image_rgba(&mut self, path: &str, w: u32, h: u32, rgba: &[u8]) {
+        self.bytes_logged = self.bytes_logged.saturating_add(rgba.len() as u64);
         let r = self
             .rec
             .log_static(path, &rerun::Image::from_rgba32(rgba.to_vec(), [w, h]));

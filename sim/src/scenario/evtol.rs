@@ -171,7 +171,7 @@ impl EvtolMission {
                 return Err(SceneError::invalid(
                     file,
                     format!("evtol.{field}"),
-                    format!("{v} is outside {lo}…{hi}"),
+                    format!("{} is outside {lo}…{hi}", crate::units::number_text(v)),
                 ));
             }
             Ok(())

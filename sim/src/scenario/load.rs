@@ -73,7 +73,7 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// Load, parse and validate a scene file.
 pub fn load_scene(path: &Path) -> Result<LoadedScene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let text = crate::input_file::read_text(path).map_err(|source| SceneError::Io {
         file: path.display().to_string(),
         source,
     })?;

@@ -146,7 +146,10 @@ pub fn validate(
     };
     let range = |field: &str, v: f64, lo: f64, hi: f64| -> Result<(), super::SceneError> {
         if !v.is_finite() || v < lo || v > hi {
-            return err(field, format!("{v} is outside {lo}…{hi}"));
+            return err(
+                field,
+                format!("{} is outside {lo}…{hi}", crate::units::number_text(v)),
+            );
         }
         Ok(())
     };

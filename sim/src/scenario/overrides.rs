@@ -117,7 +117,7 @@ pub fn apply_overrides(path: &Path, overrides: &[SetOverride]) -> Result<LoadedS
     if overrides.is_empty() {
         return super::load_scene(path);
     }
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let text = crate::input_file::read_text(path).map_err(|source| SceneError::Io {
         file: path.display().to_string(),
         source,
     })?;

@@ -570,7 +570,7 @@ pub(crate) fn validate(loaded: &super::LoadedScene) -> Result<(), super::SceneEr
             return Err(SceneError::invalid(
                 p,
                 field,
-                format!("{v} is outside {lo}…{hi}"),
+                format!("{} is outside {lo}…{hi}", crate::units::number_text(v)),
             ));
         }
         Ok(())

@@ -9,7 +9,6 @@
 //! decodes (horizontal 2 and floating-point 3 included). A tiled cloud-optimised GeoTIFF is read
 //! at full resolution (the first IFD that is not a reduced-resolution overview or a mask).
 
-use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
@@ -42,7 +41,7 @@ pub(crate) struct Transform {
 
 /// Load a GeoTIFF height grid.
 pub(crate) fn load(path: &Path, opts: &LoadOptions) -> Result<(Raster, SourceInfo), TerrainError> {
-    let file = File::open(path).map_err(|e| TerrainError::io(path, e))?;
+    let file = crate::input_file::open_regular(path).map_err(|e| TerrainError::io(path, e))?;
     let file_len = file
         .metadata()
         .map_err(|e| TerrainError::io(path, e))?
@@ -639,7 +638,7 @@ pub(crate) fn world_file_beside(path: &Path) -> Option<PathBuf> {
 /// Read a world file: six numbers A, D, B, E, C, F; C, F are the centre of the upper-left pixel.
 pub(crate) fn read_world_file(path: &Path) -> Result<Transform, TerrainError> {
     let mut text = String::new();
-    let f = File::open(path).map_err(|e| TerrainError::io(path, e))?;
+    let f = crate::input_file::open_regular(path).map_err(|e| TerrainError::io(path, e))?;
     // A world file is six short lines; refuse anything large before reading it.
     let mut f = f.take(4096);
     f.read_to_string(&mut text)
@@ -672,7 +671,7 @@ pub(crate) fn read_world_file(path: &Path) -> Result<Transform, TerrainError> {
 
 /// Whether the first bytes are a TIFF (classic or BigTIFF) header.
 pub(crate) fn has_tiff_magic(path: &Path) -> bool {
-    let Ok(mut f) = File::open(path) else {
+    let Ok(mut f) = crate::input_file::open_regular(path) else {
         return false;
     };
     let mut b = [0u8; 4];

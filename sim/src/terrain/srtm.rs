@@ -52,7 +52,7 @@ pub(crate) fn load(path: &Path, opts: &LoadOptions) -> Result<(Raster, SourceInf
             "an SRTM .hgt tile is located by its file name (e.g. N37W122.hgt), and this name is not one",
         ));
     };
-    let file = std::fs::File::open(path).map_err(|e| TerrainError::io(path, e))?;
+    let file = crate::input_file::open_regular(path).map_err(|e| TerrainError::io(path, e))?;
     let len = file
         .metadata()
         .map_err(|e| TerrainError::io(path, e))?

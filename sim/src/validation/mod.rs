@@ -46,7 +46,7 @@ pub enum ValidationError {
 /// The `kind` of an aircraft asset file (`fixed_wing`, `lift_cruise`, …), to pick its validation.
 pub fn asset_kind(path: &std::path::Path) -> Result<String, ValidationError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| {
+    let text = crate::input_file::read_text(path).map_err(|source| {
         ValidationError::Asset(crate::assets::AssetError::Io {
             file: file.clone(),
             source,

@@ -194,9 +194,40 @@ pub struct QuadrotorSim {
     min_voltage_v: f64,
     /// (time, phase) of every phase entry.
     phase_log: Vec<(f64, Phase)>,
-    /// (t_s, vehicle electrical power W) at every tick: the input of the pack-normalisation
-    /// study ([`crate::mission::quadrotor_trip::study`]).
-    pub power_history: Vec<(f64, f64)>,
+    /// (t_s, mean vehicle electrical power W over the interval from t_s to the next sample),
+    /// the input of the pack-normalisation study ([`crate::mission::quadrotor_trip::study`]).
+    power_history: PowerHistory,
+}
+
+/// The longest interval one power-history sample stands for, s: the reference step, so the
+/// shipped scenes keep one sample per tick, while a run at `dt_s = 1e-5` keeps 5 per second
+/// instead of 100,000 (issue 14: it grew by ≈ 10 MB/s whatever the output rate).
+const POWER_HISTORY_INTERVAL_S: f64 = 0.2;
+
+/// Electrical power averaged over intervals of [`POWER_HISTORY_INTERVAL_S`]: energy is kept
+/// (each sample holds until the next), memory grows with flight time, not with ticks.
+#[derive(Debug, Clone, Default)]
+struct PowerHistory {
+    samples: Vec<(f64, f64)>,
+    start_s: f64,
+    energy_j: f64,
+    span_s: f64,
+}
+
+impl PowerHistory {
+    fn push(&mut self, t_s: f64, power_w: f64, dt_s: f64) {
+        if self.span_s == 0.0 {
+            self.start_s = t_s;
+        }
+        self.energy_j += power_w * dt_s;
+        self.span_s += dt_s;
+        if self.span_s >= POWER_HISTORY_INTERVAL_S * (1.0 - 1e-9) {
+            self.samples
+                .push((self.start_s, self.energy_j / self.span_s));
+            self.energy_j = 0.0;
+            self.span_s = 0.0;
+        }
+    }
 }
 
 fn invalid(loaded: &LoadedScene, field: &str, message: String) -> BuildError {
@@ -396,7 +427,7 @@ pub fn build_quadrotor(loaded: &LoadedScene) -> Result<QuadrotorSim, BuildError>
         max_electric_w: 0.0,
         min_voltage_v: v0,
         phase_log: vec![(0.0, Phase::VerticalTakeoff)],
-        power_history: Vec::new(),
+        power_history: PowerHistory::default(),
         asset,
     })
 }
@@ -438,6 +469,11 @@ impl QuadrotorSim {
     }
     pub fn phase_totals(&self) -> &[PhaseTotals; 6] {
         &self.phase_totals
+    }
+    /// (t_s, mean electrical power W until the next sample): one sample per
+    /// `POWER_HISTORY_INTERVAL_S` (0.2 s) of flight, or per tick when the step is longer.
+    pub fn power_history(&self) -> &[(f64, f64)] {
+        &self.power_history.samples
     }
     /// (time, phase) of every phase entry.
     pub fn phase_log(&self) -> &[(f64, Phase)] {
@@ -542,7 +578,7 @@ impl Simulation for QuadrotorSim {
         self.max_electric_w = self.max_electric_w.max(electric_w);
         let v_now = self.battery.voltage_v(current_a);
         self.min_voltage_v = self.min_voltage_v.min(v_now);
-        self.power_history.push((t, electric_w));
+        self.power_history.push(t, electric_w, dt);
         self.state = next;
         let p_enu = self.enu_m(&next);
         self.log.step(&StepSample {
@@ -623,5 +659,35 @@ impl Simulation for QuadrotorSim {
 
     fn output_every_ticks(&self) -> u64 {
         self.output_every
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PowerHistory;
+
+    /// Issue 14: at `dt_s = 1e-5` the history kept 100,000 samples per second of flight; now
+    /// it keeps 5, and the energy they stand for is the energy of the ticks (∫ P dt of a ramp
+    /// P = 1000·t W over 1 s is 500 J), each sample's power the mean over its interval.
+    #[test]
+    fn power_history_is_bounded_by_flight_time_and_keeps_energy() {
+        let mut h = PowerHistory::default();
+        let dt = 1e-5;
+        for k in 0..100_000 {
+            let t = k as f64 * dt;
+            h.push(t, 1000.0 * (t + 0.5 * dt), dt);
+        }
+        assert_eq!(h.samples.len(), 5);
+        let energy_j: f64 = h.samples.iter().map(|(_, p)| p * 0.2).sum();
+        assert!((energy_j - 500.0).abs() < 1e-6, "{energy_j}");
+        assert!((h.samples[1].0 - 0.2).abs() < 1e-9);
+        assert!((h.samples[1].1 - 300.0).abs() < 1e-6, "{:?}", h.samples[1]);
+        // at the reference step every tick is its own sample, as before
+        let mut h = PowerHistory::default();
+        for k in 0..10 {
+            h.push(k as f64 * 0.2, k as f64, 0.2);
+        }
+        assert_eq!(h.samples.len(), 10);
+        assert_eq!(h.samples[7], (7.0 * 0.2, 7.0));
     }
 }

@@ -97,6 +97,62 @@ pub struct FitOptions {
     pub seed: u64,
     /// Rows used: those satisfying every filter (all rows when empty).
     pub filters: Vec<RowFilter>,
+    /// Work a fit may take; a fit over it is refused before anything is allocated.
+    pub budget: FitBudget,
+}
+
+/// The work budget of a fit (issue 14: 16 inputs at degree 6 asked for a 44.8 GB matrix, 10
+/// inputs at degree 5 on a long log ran past 600 s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitBudget {
+    /// Floating-point operations of the decomposition, in 10⁹ (`--max-gflop`).
+    pub max_gflop: f64,
+    /// Memory of the least-squares matrices, bytes (`--max-memory-mb`).
+    pub max_memory_bytes: u64,
+}
+
+impl Default for FitBudget {
+    /// 200 GFLOP (a minute or two on one core of a laptop) and 2 GiB.
+    fn default() -> Self {
+        Self {
+            max_gflop: 200.0,
+            max_memory_bytes: 2 << 30,
+        }
+    }
+}
+
+/// The work of an SVD least-squares fit of `rows` × `terms`: (GFLOP, bytes). Thin
+/// Golub–Kahan–Reinsch SVD with U and V: ≈ 4·m·n² + 22·n³ operations; the matrix, U (m × n),
+/// Vᵀ (n × n) and the right-hand side in f64.
+pub fn fit_work(rows: usize, terms: usize) -> (f64, u64) {
+    let (m, n) = (rows as f64, terms as f64);
+    let gflop = (4.0 * m * n * n + 22.0 * n * n * n) / 1e9;
+    let bytes = 8.0 * (2.0 * m * n + n * n + m);
+    (gflop, bytes.min(u64::MAX as f64) as u64)
+}
+
+impl FitBudget {
+    /// Refuse a fit over the budget, with the figures and the flags that raise it.
+    pub fn check(
+        &self,
+        rows: usize,
+        terms: usize,
+        degree: u32,
+        inputs: usize,
+    ) -> Result<(), SurrogateError> {
+        let (gflop, bytes) = fit_work(rows, terms);
+        if gflop <= self.max_gflop && bytes <= self.max_memory_bytes {
+            return Ok(());
+        }
+        Err(SurrogateError::BadOptions(format!(
+            "a degree-{degree} fit of {inputs} inputs has {terms} terms; on {rows} training rows it \
+             takes ≈ {gflop:.0} GFLOP (budget {:.0}) and {} (budget {}): lower --degree, use fewer \
+             inputs or rows (--where), or raise the budget with --max-gflop / --max-memory-mb",
+            self.max_gflop,
+            crate::input_file::human_bytes(bytes),
+            crate::input_file::human_bytes(self.max_memory_bytes),
+        )))
+    }
 }
 
 impl FitOptions {
@@ -112,7 +168,7 @@ impl FitOptions {
         c
     }
 
-    fn check(&self) -> Result<(), SurrogateError> {
+    pub(crate) fn check(&self) -> Result<(), SurrogateError> {
         let bad = |m: String| Err(SurrogateError::BadOptions(m));
         if self.inputs.is_empty() {
             return bad("give at least one input column".into());
@@ -140,7 +196,14 @@ impl FitOptions {
         if !(1..=MAX_DEGREE).contains(&self.degree) {
             return bad(format!("degree {}: must be 1…{MAX_DEGREE}", self.degree));
         }
-        Ok(())
+        // Even on the fewest rows the terms need, before a log is read.
+        let terms = term_count(self.inputs.len(), self.degree);
+        self.budget.check(
+            train_rows(rows_needed(terms)),
+            terms,
+            self.degree,
+            self.inputs.len(),
+        )
     }
 }
 
@@ -249,6 +312,8 @@ pub fn fit(table: &LogTable, opts: &FitOptions) -> Result<SurrogateModel, Surrog
         });
     }
     let (train, val) = split_rows(n, opts.seed);
+    opts.budget
+        .check(train.len(), terms, opts.degree, opts.inputs.len())?;
 
     // Standardisation on the training rows (sample standard deviation).
     let mut mean = Vec::with_capacity(xs.len());
@@ -300,7 +365,8 @@ pub fn fit(table: &LogTable, opts: &FitOptions) -> Result<SurrogateModel, Surrog
         });
     }
 
-    let svd = a.svd(true, true);
+    let svd = crate::linalg::svd_checked(a)
+        .map_err(|e| SurrogateError::BadOptions(format!("{}: {e}", table.file_name)))?;
     let sv = &svd.singular_values;
     let s_max = sv.iter().copied().fold(0.0, f64::max);
     let (k_min, s_min) = sv

@@ -25,7 +25,8 @@ pub mod synth;
 mod table;
 
 pub use fit::{
-    CmpOp, FitOptions, RCOND, RowFilter, TRAIN_FRACTION, fit, r_squared, rows_needed, split_rows,
+    CmpOp, FitBudget, FitOptions, RCOND, RowFilter, TRAIN_FRACTION, fit, fit_work, r_squared,
+    rows_needed, split_rows,
 };
 pub use model::{
     DataSource, FORMAT, InputRange, SplitInfo, Standardisation, SurrogateModel, VERSION,
@@ -108,6 +109,9 @@ pub fn fit_csv(
     path: &std::path::Path,
     opts: &FitOptions,
 ) -> Result<SurrogateModel, SurrogateError> {
+    // The options (and the work they imply on the fewest rows) are checked before the log is
+    // read, so a fit that cannot run does not read a gigabyte first.
+    opts.check()?;
     let table = read_columns(path, &opts.columns())?;
     fit(&table, opts)
 }

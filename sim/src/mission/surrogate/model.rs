@@ -152,7 +152,7 @@ impl SurrogateModel {
     /// Read and check a model file. Errors name the file and the field.
     pub fn load(path: &Path) -> Result<Self, SurrogateError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SurrogateError::Io {
+        let text = crate::input_file::read_text(path).map_err(|source| SurrogateError::Io {
             file: file.clone(),
             source,
         })?;

@@ -37,10 +37,11 @@ impl LogTable {
 /// Read the named columns of a CSV log.
 pub fn read_columns(path: &Path, wanted: &[String]) -> Result<LogTable, SurrogateError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| SurrogateError::Io {
-        file: file.clone(),
-        source,
-    })?;
+    let text = crate::input_file::read_text_bounded(path, crate::input_file::MAX_CSV_BYTES)
+        .map_err(|source| SurrogateError::Io {
+            file: file.clone(),
+            source,
+        })?;
     read_columns_str(&text, &file, wanted)
 }
 

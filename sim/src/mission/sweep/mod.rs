@@ -343,6 +343,12 @@ pub fn run_one(
             Ok(s) => s,
             Err(e) => return Some(failed("build_error", e.to_string())),
         };
+        // A design point over the default work budget fails on its own, before it runs (the
+        // sweep's other points go on).
+        let estimate = crate::work_budget::estimate(sim.as_ref());
+        if let Err(e) = crate::work_budget::WorkBudget::default().check(&estimate, false, false) {
+            return Some(failed("over_budget", e.to_string()));
+        }
         let report = crate::runner::run(sim.as_mut(), None, Some(control));
         let status = match &report.outcome {
             Outcome::Cancelled { .. } => return None,

@@ -56,7 +56,8 @@ impl Manifest {
         total_runs: usize,
         shard: Option<Shard>,
     ) -> Result<Self, SweepError> {
-        let bytes = std::fs::read(&spec.scene).map_err(|e| SweepError::io(&spec.scene, e))?;
+        let bytes = crate::input_file::read_bounded(&spec.scene, crate::input_file::MAX_TEXT_BYTES)
+            .map_err(|e| SweepError::io(&spec.scene, e))?;
         let loaded = crate::scenario::load_scene(&spec.scene)?;
         Ok(Self {
             format: FORMAT.into(),
@@ -94,7 +95,7 @@ impl Manifest {
 
     pub fn read(dir: &Path) -> Result<Self, SweepError> {
         let p = dir.join(MANIFEST);
-        let text = std::fs::read_to_string(&p).map_err(|e| SweepError::io(&p, e))?;
+        let text = crate::input_file::read_text(&p).map_err(|e| SweepError::io(&p, e))?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| SweepError::io(&p, e))?;
         if m.format != FORMAT {
             return Err(SweepError::io(&p, "not a voltwake sweep manifest"));
@@ -136,11 +137,10 @@ pub(crate) struct Journal {
 impl Journal {
     pub(crate) fn open(dir: &Path) -> Result<Self, SweepError> {
         let path = dir.join(JOURNAL);
-        let done = read_journal(dir)?.iter().map(|r| r.run).collect();
+        let text = journal_text(&path)?;
+        let done = parse_journal(&text).iter().map(|r| r.run).collect();
         // A line cut short by a hard kill is skipped when reading; start on a fresh line.
-        let needs_newline = std::fs::read(&path)
-            .map(|b| b.last().is_some_and(|c| *c != b'\n'))
-            .unwrap_or(false);
+        let needs_newline = !text.is_empty() && !text.ends_with('\n');
         let mut file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
@@ -170,19 +170,26 @@ impl Journal {
 /// Every run recorded in a folder's journal, sorted by run index (the first record of a run
 /// wins; unreadable lines, e.g. one cut short by a hard kill, are skipped).
 pub fn read_journal(dir: &Path) -> Result<Vec<RunRecord>, SweepError> {
-    let path = dir.join(JOURNAL);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => return Err(SweepError::io(&path, e)),
-    };
+    Ok(parse_journal(&journal_text(&dir.join(JOURNAL))?))
+}
+
+/// The journal's text (empty when there is none yet), read within the CSV size limit.
+fn journal_text(path: &Path) -> Result<String, SweepError> {
+    match crate::input_file::read_text_bounded(path, crate::input_file::MAX_CSV_BYTES) {
+        Ok(t) => Ok(t),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(String::new()),
+        Err(e) => Err(SweepError::io(path, e)),
+    }
+}
+
+fn parse_journal(text: &str) -> Vec<RunRecord> {
     let mut by_run: BTreeMap<usize, RunRecord> = BTreeMap::new();
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         if let Ok(r) = serde_json::from_str::<RunRecord>(line) {
             by_run.entry(r.run).or_insert(r);
         }
     }
-    Ok(by_run.into_values().collect())
+    by_run.into_values().collect()
 }
 
 /// A CSV cell.

@@ -89,11 +89,71 @@ impl EngineAsset {
                 format!("expected `engine`, got `{}`", self.kind),
             ));
         }
-        if !(self.displacement_l > 0.0 && self.displacement_l.is_finite()) {
-            return Err(invalid(path, "displacement_l", "must be a positive number"));
+        // Physical ranges, from a 5 cm³ model engine to a 100 L radial (issue 14: a stroke of
+        // 1e308 mm passed the positivity check and hung the fit on infinite piston speeds).
+        let range = |field: &str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(invalid(
+                    path,
+                    field,
+                    format!(
+                        "{} is outside {lo}…{hi} (an engine's plausible range)",
+                        crate::units::number_text(v)
+                    ),
+                ))
+            }
+        };
+        range("displacement_l", self.displacement_l, 0.005, 100.0)?;
+        range("stroke_mm", self.stroke_mm, 5.0, 500.0)?;
+        if let Some(b) = self.bore_mm {
+            range("bore_mm", b, 5.0, 500.0)?;
         }
-        if !(self.stroke_mm > 0.0 && self.stroke_mm.is_finite()) {
-            return Err(invalid(path, "stroke_mm", "must be a positive number"));
+        if let Some(c) = self.cylinders
+            && !(1..=64).contains(&c)
+        {
+            return Err(invalid(path, "cylinders", format!("{c} is outside 1…64")));
+        }
+        for (i, r) in self.full_load.iter().enumerate() {
+            range(&format!("full_load[{i}].rpm"), r.rpm, 100.0, 30_000.0)?;
+            if let Some(t) = r.torque_nm {
+                range(&format!("full_load[{i}].torque_nm"), t, 1e-3, 1e5)?;
+            }
+            if let Some(b) = r.bmep_kpa {
+                range(&format!("full_load[{i}].bmep_kpa"), b, 1.0, 10_000.0)?;
+            }
+        }
+        for (i, r) in self.test_points.iter().enumerate() {
+            range(&format!("test_points[{i}].rpm"), r.rpm, 100.0, 30_000.0)?;
+            if let Some(t) = r.torque_nm {
+                range(&format!("test_points[{i}].torque_nm"), t, -1e5, 1e5)?;
+            }
+            if let Some(b) = r.bmep_kpa {
+                range(
+                    &format!("test_points[{i}].bmep_kpa"),
+                    b,
+                    -10_000.0,
+                    10_000.0,
+                )?;
+            }
+            if let Some(f) = r.fuel_g_h {
+                range(&format!("test_points[{i}].fuel_g_h"), f, 0.0, 1e7)?;
+            }
+            if let Some(b) = r.bsfc_g_kwh {
+                range(&format!("test_points[{i}].bsfc_g_kwh"), b, 50.0, 10_000.0)?;
+            }
+        }
+        if let Some(w) = &self.willans {
+            for (k, v) in w.as_array().iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(invalid(
+                        path,
+                        &format!("willans.{}", WillansCoefficients::FIELDS[k]),
+                        format!("{v} is not a finite number"),
+                    ));
+                }
+            }
         }
         if self.strokes != 2 && self.strokes != 4 {
             return Err(invalid(path, "strokes", "must be 2 or 4"));

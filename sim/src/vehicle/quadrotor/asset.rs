@@ -124,7 +124,10 @@ impl QuadrotorAsset {
             ("drive.efficiency", self.drive.efficiency, 0.05, 1.0),
         ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                return bad(f, format!("{v} is outside {lo}…{hi}"));
+                return bad(
+                    f,
+                    format!("{} is outside {lo}…{hi}", crate::units::number_text(v)),
+                );
             }
         }
         if let ProfilePowerFactor::Linear { k } = r.profile_factor
