@@ -142,7 +142,8 @@ impl RunPanel {
                     let _ = tx.send(Msg::Started {
                         max_time_s: sim.max_time_s(),
                     });
-                    let setup = crate::sim_bridge::recorder_for(&scene, &opts);
+                    let setup =
+                        crate::sim_bridge::recorder_for(&scene, &opts, sim.layout().as_ref());
                     let _ = tx.send(Msg::Recording(setup.destinations.clone()));
                     for n in setup.notes {
                         let _ = tx.send(Msg::Note(n));

@@ -181,7 +181,11 @@ pub fn fallback_rrd(scene: &LoadedScene, opts: &RunOptions) -> std::path::PathBu
 /// Set up the recording of a run per the options: stream live to a spawned Rerun viewer and/or
 /// save an `.rrd`. When the viewer cannot be started, the recording is saved to
 /// [`fallback_rrd`] instead and a note says why and where.
-pub fn recorder_for(scene: &LoadedScene, opts: &RunOptions) -> RecorderSetup {
+pub fn recorder_for(
+    scene: &LoadedScene,
+    opts: &RunOptions,
+    layout: Option<&voltwake_sim::recorder::layout::Layout>,
+) -> RecorderSetup {
     let mut setup = RecorderSetup::default();
     if !opts.spawn_viewer && opts.save_rrd.is_none() {
         return setup;
@@ -245,11 +249,19 @@ pub fn recorder_for(scene: &LoadedScene, opts: &RunOptions) -> RecorderSetup {
             }
         }
         for r in &sinks {
-            // the whole scene name once, as the recording's name (the id carries a short form)
-            if let Err(e) = r.send_recording_name(&scene.scene.name) {
+            // the whole scene name once, as the recording's name (the id carries a short form),
+            // and what the run is
+            if let Err(e) = r.describe_run(scene, &[]) {
                 setup
                     .notes
-                    .push(format!("cannot write the recording's name: {e}"));
+                    .push(format!("cannot write the recording's properties: {e}"));
+            }
+            if let Some(l) = layout
+                && let Err(e) = r.send_layout(l)
+            {
+                setup
+                    .notes
+                    .push(format!("cannot write the recording's blueprint: {e}"));
             }
         }
         if !sinks.is_empty() {
@@ -258,7 +270,7 @@ pub fn recorder_for(scene: &LoadedScene, opts: &RunOptions) -> RecorderSetup {
     }
     #[cfg(not(feature = "rerun"))]
     {
-        let _ = scene;
+        let _ = (scene, layout);
         setup
             .notes
             .push("this build has no Rerun support (feature `rerun`): nothing is recorded".into());

@@ -190,8 +190,12 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
                 &voltwake_sim::recorder::scene_recording_id(&loaded.scene),
             )
             .context("cannot open the Rerun recording")?;
-            r.send_recording_name(&loaded.scene.name)
-                .context("cannot write the recording's name")?;
+            r.describe_run(&loaded, &args.set)
+                .context("cannot write the recording's properties")?;
+            if let Some(layout) = sim.layout() {
+                r.send_layout(&layout)
+                    .context("cannot write the recording's blueprint")?;
+            }
             if matches!(s, RerunSink::Save(_)) {
                 r.max_bytes = args.budget().max_recording_bytes;
             }
@@ -231,6 +235,8 @@ pub fn run_scene(args: &RunArgs) -> Result<RunReport> {
         bail!("{}: {}", scene_path.display(), report.outcome.describe());
     }
     if let Some(r) = rerun.as_mut() {
+        r.send_outcome(&report.outcome)
+            .context("cannot write the recording's outcome")?;
         r.finish().with_context(|| match &sink {
             Some(RerunSink::Connect(u)) => format!(
                 "cannot finish the Rerun recording streamed to {}",

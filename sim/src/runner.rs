@@ -127,6 +127,11 @@ pub trait Simulation: Send {
     fn preflight(&mut self) -> Result<(), String> {
         Ok(())
     }
+    /// How a recording of this vehicle should open (views, tabs, plotted series): sent as the
+    /// recording's blueprint by the Rerun recorder.
+    fn layout(&self) -> Option<crate::recorder::layout::Layout> {
+        None
+    }
 }
 
 /// Cooperative cancellation and progress, shared with a UI or a signal handler.

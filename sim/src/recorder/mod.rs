@@ -5,7 +5,10 @@
 
 use crate::events::Level;
 pub mod csv_rec;
+pub mod layout;
 pub mod memory;
+#[cfg(feature = "rerun")]
+pub mod rerun_blueprint;
 #[cfg(feature = "rerun")]
 pub mod rerun_rec;
 

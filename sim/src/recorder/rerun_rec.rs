@@ -3,9 +3,13 @@
 //! properties (which carry a start time) are turned off so recordings are reproducible; the
 //! recording id is derived from the scene, not random.
 //!
-//! Scalar series are buffered and sent as columns (`send_columns`) every `flush_every_s` of
-//! simulated time: one chunk per series per flush instead of one per sample, which is what keeps
-//! writing a 20-minute flight well under a second. Saving writes to a temporary file beside the
+//! Scalar series are buffered and sent as columns (`send_columns`): a series is sent when it
+//! holds `flush_rows` samples (and, for a live viewer, every `flush_every_s` of simulated time so
+//! the view keeps up), so a file holds a few chunks per series whatever the step (issue 13: the
+//! 10-hour e-Genius flight was 98,537 one-row chunks). Trails are appended: each trail keeps its
+//! own timer and is logged in segments of [`TRAIL_SEGMENT_POINTS`] points, each its own entity
+//! under the trail's path (`world/aircraft_trail/000003`), so the path so far is the segments
+//! logged so far and nothing is re-logged. Saving writes to a temporary file beside the
 //! target and renames it when the stream is complete, so no partial `.rrd` is ever left under the
 //! requested name.
 
@@ -29,13 +33,15 @@ pub struct RerunRecorder {
     rec: RecordingStream,
     t_s: f64,
     scalars: BTreeMap<String, (Vec<f64>, Vec<f64>)>,
-    trails: BTreeMap<String, Vec<[f32; 3]>>,
+    trails: BTreeMap<String, Trail>,
     last_flush_s: f64,
-    last_trail_s: f64,
     /// (temporary path, final path) when saving.
     save: Option<(PathBuf, PathBuf)>,
     error: Option<String>,
+    /// Live viewers only: send the buffered series every this much simulated time.
     pub flush_every_s: f64,
+    /// Samples a series is buffered to before it is sent.
+    pub flush_rows: usize,
     pub trail_every_s: f64,
     /// Disk budget of a saved recording, bytes: when what was logged (or the file) passes it,
     /// [`Recorder::stop_requested`] asks the runner to stop, and the file closes complete.
@@ -43,6 +49,8 @@ pub struct RerunRecorder {
     /// Bytes handed to the stream so far (samples, poses, trails, static geometry).
     bytes_logged: u64,
     stop: Option<String>,
+    /// Series whose name and colour have been logged.
+    styled: std::collections::BTreeSet<String>,
 }
 
 impl std::fmt::Debug for RerunRecorder {
@@ -61,7 +69,89 @@ fn stream_err(e: impl std::fmt::Display) -> RecorderError {
     RecorderError::Stream(e.to_string())
 }
 
+/// How the viewer we spawn is started: it listens on loopback only (`--bind 127.0.0.1`; the
+/// viewer's default is 0.0.0.0, every interface), shows no welcome screen (which fetches the
+/// examples manifest from rerun.io), and sends no usage analytics (the viewer's analytics
+/// pipeline, `re_analytics::native::pipeline`, stays off when `CI` is set; that is the switch
+/// that needs neither a change to the user's own viewer configuration nor a network call).
+/// Our users fly proprietary designs: nothing of a recording leaves the machine.
+pub fn viewer_spawn_options() -> rerun::SpawnOptions {
+    rerun::SpawnOptions {
+        extra_args: vec!["--bind".into(), "127.0.0.1".into()],
+        extra_env: vec![("CI".into(), "1".into())],
+        hide_welcome_screen: true,
+        ..Default::default()
+    }
+}
+
 impl RerunRecorder {
+    /// Properties of the recording, shown in the viewer's recording panel so that several
+    /// recordings opened together are told apart (scene, vehicle, overrides, version, outcome):
+    /// one static `AnyValues` per group under the recording's properties.
+    pub fn send_properties(
+        &self,
+        group: &str,
+        fields: &[(&'static str, String)],
+    ) -> Result<(), RecorderError> {
+        let values = fields
+            .iter()
+            .fold(rerun::AnyValues::default(), |v, (k, text)| {
+                v.with_component::<rerun::components::Text>(*k, [text.clone()])
+            });
+        self.rec.send_property(group, &values).map_err(stream_err)
+    }
+
+    /// Name the recording after its scene and store what the run was: the scene file, its
+    /// aircraft (name and kind from the asset), the `--set` overrides and the version that
+    /// flew it. [`Self::send_outcome`] adds how it ended.
+    pub fn describe_run(
+        &self,
+        loaded: &crate::scenario::LoadedScene,
+        overrides: &[String],
+    ) -> Result<(), RecorderError> {
+        self.send_recording_name(&loaded.scene.name)?;
+        let asset = loaded.resolve(&loaded.scene.aircraft.asset);
+        let vehicle = match crate::assets::load_toml::<crate::assets::AssetHeader>(&asset) {
+            Ok(h) if !h.name.is_empty() => format!("{} ({})", h.name, h.kind),
+            Ok(h) => h.kind,
+            Err(_) => asset.display().to_string(),
+        };
+        self.send_properties(
+            "run",
+            &[
+                ("scene_file", loaded.path.display().to_string()),
+                ("vehicle", vehicle),
+                ("asset", asset.display().to_string()),
+                (
+                    "overrides",
+                    if overrides.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        overrides.join(" ")
+                    },
+                ),
+                ("voltwake_version", env!("CARGO_PKG_VERSION").to_owned()),
+            ],
+        )
+    }
+
+    /// How the run ended, as a recording property (logged before [`Recorder::finish`]).
+    pub fn send_outcome(&self, outcome: &crate::runner::Outcome) -> Result<(), RecorderError> {
+        let kind = serde_json::to_value(outcome)
+            .ok()
+            .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_owned))
+            .unwrap_or_default();
+        self.send_properties(
+            "outcome",
+            &[("kind", kind), ("description", outcome.describe())],
+        )
+    }
+
+    /// Send the vehicle's layout as the recording's blueprint ([`super::rerun_blueprint`]).
+    pub fn send_layout(&self, layout: &super::layout::Layout) -> Result<(), RecorderError> {
+        super::rerun_blueprint::send_layout(&self.rec, layout)
+    }
+
     /// Store the scene's name once, as the recording's name property (not per chunk).
     pub fn send_recording_name(&self, name: &str) -> Result<(), RecorderError> {
         self.rec.send_recording_name(name).map_err(stream_err)
@@ -88,7 +178,12 @@ impl RerunRecorder {
                     .map_err(stream_err)?;
                 (rec, Some((tmp, path.clone())))
             }
-            RerunSink::Spawn => (builder.spawn().map_err(stream_err)?, None),
+            RerunSink::Spawn => (
+                builder
+                    .spawn_opts(&viewer_spawn_options())
+                    .map_err(stream_err)?,
+                None,
+            ),
             RerunSink::Connect(url) => {
                 let url = url
                     .clone()
@@ -106,14 +201,15 @@ impl RerunRecorder {
             scalars: BTreeMap::new(),
             trails: BTreeMap::new(),
             last_flush_s: 0.0,
-            last_trail_s: f64::NEG_INFINITY,
             save,
             error: None,
             flush_every_s: 10.0,
+            flush_rows: FLUSH_ROWS,
             trail_every_s: 1.0,
             max_bytes: u64::MAX,
             bytes_logged: 0,
             stop: None,
+            styled: Default::default(),
         })
     }
 
@@ -123,46 +219,151 @@ impl RerunRecorder {
         }
     }
 
-    fn flush_scalars(&mut self) {
-        let series = std::mem::take(&mut self.scalars);
-        for (path, (t, v)) in series {
-            if t.is_empty() {
-                continue;
+    /// Send one buffered series as a column chunk.
+    fn send_series(&mut self, path: &str, t: Vec<f64>, v: Vec<f64>) {
+        if t.is_empty() {
+            return;
+        }
+        self.bytes_logged = self.bytes_logged.saturating_add(16 * t.len() as u64);
+        let times = rerun::TimeColumn::new_duration_secs("sim_time", t);
+        match rerun::Scalars::new(v).columns_of_unit_batches() {
+            Ok(cols) => {
+                let r = self.rec.send_columns(path, [times], cols);
+                self.note(r);
             }
-            self.bytes_logged = self.bytes_logged.saturating_add(16 * t.len() as u64);
-            let times = rerun::TimeColumn::new_duration_secs("sim_time", t);
-            match rerun::Scalars::new(v).columns_of_unit_batches() {
-                Ok(cols) => {
-                    let r = self.rec.send_columns(path.as_str(), [times], cols);
-                    self.note(r);
-                }
-                Err(e) => {
-                    self.error.get_or_insert_with(|| e.to_string());
-                }
+            Err(e) => {
+                self.error.get_or_insert_with(|| e.to_string());
             }
         }
     }
 
-    fn log_trails(&mut self) {
-        let trails: Vec<(String, Vec<[f32; 3]>)> = self
-            .trails
-            .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect();
-        for (path, pts) in trails {
-            if pts.len() >= 2 {
-                self.bytes_logged = self.bytes_logged.saturating_add(12 * pts.len() as u64);
-                let r = self.rec.log(
-                    path.as_str(),
-                    &rerun::LineStrips3D::new([pts])
-                        .with_colors([rerun::Color::from_rgb(255, 140, 0)])
-                        .with_radii([rerun::Radius::new_ui_points(2.0)]),
-                );
-                self.note(r);
-            }
+    fn flush_scalars(&mut self) {
+        let series = std::mem::take(&mut self.scalars);
+        for (path, (t, v)) in series {
+            self.send_series(&path, t, v);
         }
     }
+
+    /// Log the pending points of every trail as a new segment.
+    fn flush_trails(&mut self) {
+        let paths: Vec<String> = self.trails.keys().cloned().collect();
+        for p in paths {
+            self.flush_trail(&p);
+        }
+    }
+
+    fn flush_trail(&mut self, path: &str) {
+        let Some(trail) = self.trails.get_mut(path) else {
+            return;
+        };
+        // a segment starts at the last point of the one before, so the line is unbroken
+        let mut pts: Vec<[f32; 3]> = trail.joint.iter().copied().collect();
+        pts.append(&mut trail.pending);
+        if pts.len() < 2 {
+            trail.pending = pts;
+            return;
+        }
+        trail.joint = pts.last().copied();
+        let entity = format!("{path}/{:06}", trail.segments);
+        trail.segments += 1;
+        self.bytes_logged = self.bytes_logged.saturating_add(12 * pts.len() as u64);
+        let r = self.rec.log(
+            entity.as_str(),
+            &rerun::LineStrips3D::new([pts])
+                .with_colors([rerun::Color::from_rgb(255, 140, 0)])
+                .with_radii([rerun::Radius::new_ui_points(2.0)]),
+        );
+        self.note(r);
+    }
 }
+
+/// Units spelled at the end of our series names (`docs/entity-paths*.md`), longest first.
+const UNIT_SUFFIXES: [(&str, &str); 19] = [
+    ("_g_per_h", "g/h"),
+    ("_deg_s", "deg/s"),
+    ("_kwh", "kWh"),
+    ("_mps", "m/s"),
+    ("_fpm", "ft/min"),
+    ("_rpm", "rpm"),
+    ("_deg", "deg"),
+    ("_kw", "kW"),
+    ("_nm", "N·m"),
+    ("_kg", "kg"),
+    ("_ft", "ft"),
+    ("_kt", "kt"),
+    ("_w", "W"),
+    ("_c", "°C"),
+    ("_v", "V"),
+    ("_a", "A"),
+    ("_m", "m"),
+    ("_n", "N"),
+    ("_s", "s"),
+];
+
+/// The legend name of a series: its path after the strategy prefix, words for the leaf and
+/// the unit in brackets (`strategy/ftca/rotor/1/power_kw` → `rotor 1 power [kW]`).
+pub fn series_label(path: &str) -> String {
+    let mut parts: Vec<&str> = path.split('/').collect();
+    if parts.first() == Some(&"strategy") && parts.len() > 2 {
+        parts.drain(..2);
+    }
+    let leaf = parts.pop().unwrap_or_default();
+    let (stem, unit) = UNIT_SUFFIXES
+        .iter()
+        .find_map(|(suf, unit)| leaf.strip_suffix(suf).map(|s| (s, Some(*unit))))
+        .filter(|(s, _)| !s.is_empty())
+        .unwrap_or((leaf, None));
+    let mut words: Vec<String> = parts.iter().map(|p| p.replace('_', " ")).collect();
+    // `kias` and the like are their own unit
+    words.push(stem.replace('_', " "));
+    let name = words.join(" ");
+    match unit {
+        Some(u) => format!("{name} [{u}]"),
+        None => name,
+    }
+}
+
+/// A fixed colour per series: by the number in its path (the same rotor, motor or inverter
+/// the same colour in every strategy and every plot), else by its leaf name.
+pub fn series_color(path: &str) -> rerun::Color {
+    const PALETTE: [[u8; 3]; 10] = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+        [188, 189, 34],
+        [23, 190, 207],
+    ];
+    let index = path
+        .split('/')
+        .find_map(|p| p.parse::<usize>().ok())
+        .map(|n| n.saturating_sub(1))
+        .unwrap_or_else(|| {
+            let leaf = path.rsplit('/').next().unwrap_or_default();
+            leaf.bytes()
+                .fold(0usize, |h, b| h.wrapping_mul(31).wrapping_add(b as usize))
+        });
+    let [r, g, b] = PALETTE[index % PALETTE.len()];
+    rerun::Color::from_rgb(r, g, b)
+}
+
+/// A growing flown path: points not yet logged, the last point logged, its own timer.
+#[derive(Debug, Default)]
+struct Trail {
+    pending: Vec<[f32; 3]>,
+    joint: Option<[f32; 3]>,
+    last_point_s: Option<f64>,
+    segments: u32,
+}
+
+/// Points per logged trail segment (one minute of flight at the default 1 s trail interval).
+pub const TRAIL_SEGMENT_POINTS: usize = 60;
+/// Samples a scalar series is buffered to before it is sent (a 10 Hz series: 7 min per chunk).
+pub const FLUSH_ROWS: usize = 4096;
 
 fn temp_beside(path: &Path) -> PathBuf {
     let name = path
@@ -206,20 +407,36 @@ impl Recorder for RerunRecorder {
     fn set_time(&mut self, t_s: f64) {
         self.t_s = t_s;
         self.rec.set_duration_secs("sim_time", t_s);
-        if t_s - self.last_flush_s >= self.flush_every_s {
+        // a live viewer gets what is buffered every `flush_every_s`; a file by row count only
+        if self.save.is_none() && t_s - self.last_flush_s >= self.flush_every_s {
             self.flush_scalars();
-            self.log_trails();
+            self.flush_trails();
             self.last_flush_s = t_s;
-            self.check_budget();
         }
     }
     fn scalar(&mut self, path: &str, value: f64) {
         if !value.is_finite() {
             return;
         }
+        if !self.styled.contains(path) {
+            self.styled.insert(path.to_owned());
+            // once per series: a display name with its unit and a fixed colour
+            let r = self.rec.log_static(
+                path,
+                &rerun::SeriesLines::new()
+                    .with_names([series_label(path)])
+                    .with_colors([series_color(path)]),
+            );
+            self.note(r);
+        }
         let e = self.scalars.entry(path.to_owned()).or_default();
         e.0.push(self.t_s);
         e.1.push(value);
+        if e.0.len() >= self.flush_rows {
+            let (t, v) = std::mem::take(e);
+            self.send_series(path, t, v);
+            self.check_budget();
+        }
     }
     fn pose(&mut self, path: &str, pos: [f64; 3], q: [f64; 4]) {
         self.bytes_logged = self.bytes_logged.saturating_add(64);
@@ -235,9 +452,16 @@ impl Recorder for RerunRecorder {
     fn trail_point(&mut self, path: &str, pos: [f64; 3]) {
         let t = self.t_s;
         let trail = self.trails.entry(path.to_owned()).or_default();
-        if trail.is_empty() || t - self.last_trail_s >= self.trail_every_s {
-            trail.push(f32x3(pos));
-            self.last_trail_s = t;
+        if trail
+            .last_point_s
+            .is_none_or(|last| t - last >= self.trail_every_s)
+        {
+            trail.pending.push(f32x3(pos));
+            trail.last_point_s = Some(t);
+            if trail.pending.len() >= TRAIL_SEGMENT_POINTS {
+                self.flush_trail(path);
+                self.check_budget();
+            }
         }
     }
     fn event(&mut self, path: &str, level: crate::events::Level, text: &str) {
@@ -332,7 +556,7 @@ impl Recorder for RerunRecorder {
     }
     fn finish(&mut self) -> Result<(), RecorderError> {
         self.flush_scalars();
-        self.log_trails();
+        self.flush_trails();
         // A file is flushed completely; a live viewer gets a bounded wait (one that has exited,
         // e.g. without a usable GPU, must not hang the run that fed it).
         let flushed = if self.save.is_some() {
@@ -386,5 +610,87 @@ impl Drop for RerunRecorder {
             drop(rec);
             let _ = std::fs::remove_file(tmp);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 13: one trail timer was shared by all trails, so with two strategies recorded at
+    /// the same output tick the second trail never got a second point. Each trail now keeps its
+    /// own, and trails are appended in segments (each starting where the one before ended).
+    #[test]
+    fn every_trail_keeps_its_own_timer_and_is_appended_in_segments() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("t.rrd");
+        let mut r = RerunRecorder::new(&RerunSink::Save(out.clone()), "trail-test").unwrap();
+        let n = 2 * TRAIL_SEGMENT_POINTS + 5;
+        for k in 0..n {
+            r.set_time(k as f64);
+            r.trail_point("world/strategy/mirror/aircraft_trail", [k as f64, 0.0, 0.0]);
+            r.trail_point("world/strategy/ftca/aircraft_trail", [0.0, k as f64, 0.0]);
+        }
+        for name in ["mirror", "ftca"] {
+            let t = &r.trails[&format!("world/strategy/{name}/aircraft_trail")];
+            assert_eq!(t.segments, 2, "{name}");
+            assert_eq!(t.pending.len(), 5, "{name}");
+            assert_eq!(
+                t.joint.map(|p| p[0] + p[1]),
+                Some((2 * TRAIL_SEGMENT_POINTS - 1) as f32)
+            );
+        }
+        r.finish().unwrap();
+        assert!(out.is_file());
+    }
+
+    /// A file gets a series in chunks of `flush_rows` samples, not one per flush interval.
+    #[test]
+    fn series_are_sent_by_row_count() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut r =
+            RerunRecorder::new(&RerunSink::Save(dir.path().join("s.rrd")), "rows-test").unwrap();
+        r.flush_rows = 100;
+        for k in 0..250 {
+            r.set_time(k as f64 * 10.0); // every sample past the old 10 s flush interval
+            r.scalar("battery/soc", 1.0 - k as f64 * 1e-3);
+        }
+        // two chunks of 100 sent, 50 samples still buffered
+        assert_eq!(r.scalars["battery/soc"].0.len(), 50);
+        assert_eq!(r.bytes_logged, 2 * 100 * 16);
+        r.finish().unwrap();
+    }
+
+    #[test]
+    fn series_are_named_with_units_and_rotors_keep_their_colour() {
+        assert_eq!(
+            series_label("strategy/ftca/rotor/1/power_kw"),
+            "rotor 1 power [kW]"
+        );
+        assert_eq!(series_label("flight/alt_msl_m"), "flight alt msl [m]");
+        assert_eq!(
+            series_label("motor/3/winding_temp_c"),
+            "motor 3 winding temp [°C]"
+        );
+        assert_eq!(series_label("flight/kias"), "flight kias");
+        assert_eq!(
+            series_color("strategy/mirror/rotor/4/power_kw"),
+            series_color("strategy/ftca/motor/4/winding_temp_c")
+        );
+        assert_ne!(
+            series_color("strategy/ftca/rotor/4/power_kw"),
+            series_color("strategy/ftca/rotor/5/power_kw")
+        );
+    }
+
+    /// The viewer we spawn listens on loopback only, shows no welcome screen (no examples
+    /// manifest fetched) and has its analytics off.
+    #[test]
+    fn the_spawned_viewer_stays_on_this_machine() {
+        let o = viewer_spawn_options();
+        let bind = o.extra_args.iter().position(|a| a == "--bind").unwrap();
+        assert_eq!(o.extra_args[bind + 1], "127.0.0.1");
+        assert!(o.hide_welcome_screen);
+        assert!(o.extra_env.iter().any(|(k, v)| k == "CI" && v == "1"));
     }
 }

@@ -579,7 +579,12 @@ impl Simulation for LiftCruiseSim {
             &[self.start_enu, self.station_enu],
             [0, 200, 255, 255],
         );
-        if let Some(mesh) = self.wind_slice_mesh() {
+        if let Some(mut mesh) = self.wind_slice_mesh() {
+            // translucent, so the roof and the approach show through it (issue 13); hide it
+            // with the entity's eye in the viewer
+            for c in &mut mesh.colors_rgba {
+                c[3] = (u16::from(c[3]) * 110 / 255) as u8;
+            }
             rec.static_mesh("world/airwake/slice", &mesh);
         }
     }
@@ -612,6 +617,82 @@ impl Simulation for LiftCruiseSim {
     }
     fn max_time_s(&self) -> f64 {
         self.max_time_s + self.dt_s
+    }
+    fn layout(&self) -> Option<crate::recorder::layout::Layout> {
+        use crate::recorder::layout::{Layout, flight_layout};
+        let prefixes: Vec<&str> = self.crafts.iter().map(|c| c.prefix.as_str()).collect();
+        // one column per strategy, the same rows: the strategies side by side on one quantity
+        let per_strategy = |title: &str, leaf: &dyn Fn(&str) -> Vec<String>| Layout::Row {
+            children: prefixes
+                .iter()
+                .map(|p| Layout::Plot {
+                    name: format!("{}: {title}", p.trim_start_matches("strategy/")),
+                    series: leaf(p),
+                })
+                .collect(),
+            shares: Vec::new(),
+        };
+        let rotors = |quantity: &'static str| {
+            move |p: &str| -> Vec<String> {
+                (1..=crate::airframe::lift_cruise::N_ROTORS)
+                    .map(|n| format!("{p}/{}", quantity.replace("{n}", &n.to_string())))
+                    .collect()
+            }
+        };
+        let craft = |leaves: &'static [&'static str]| {
+            move |p: &str| -> Vec<String> { leaves.iter().map(|l| format!("{p}/{l}")).collect() }
+        };
+        let col = |children: Vec<Layout>| Layout::Column {
+            children,
+            shares: Vec::new(),
+        };
+        Some(flight_layout(vec![
+            (
+                "Rotors",
+                col(vec![
+                    per_strategy("rotor power (kW)", &rotors("rotor/{n}/power_kw")),
+                    per_strategy(
+                        "winding temperature (°C)",
+                        &rotors("motor/{n}/winding_temp_c"),
+                    ),
+                    per_strategy("motor torque (N·m)", &rotors("motor/{n}/torque_nm")),
+                ]),
+            ),
+            (
+                "Aircraft",
+                col(vec![
+                    per_strategy(
+                        "height above roof or ground (m)",
+                        &craft(&["aircraft/radar_alt_m"]),
+                    ),
+                    per_strategy(
+                        "attitude (deg)",
+                        &craft(&["aircraft/roll_deg", "aircraft/pitch_deg"]),
+                    ),
+                    per_strategy("heading (deg)", &craft(&["aircraft/heading_deg"])),
+                    per_strategy(
+                        "ground speed and climb (m/s)",
+                        &craft(&["aircraft/ground_speed_mps", "aircraft/climb_rate_mps"]),
+                    ),
+                ]),
+            ),
+            (
+                "Control margins",
+                col(vec![
+                    per_strategy("roll margin (N·m)", &craft(&["control/roll/margin_nm"])),
+                    per_strategy("pitch margin (N·m)", &craft(&["control/pitch/margin_nm"])),
+                    per_strategy("yaw margin (N·m)", &craft(&["control/yaw/margin_nm"])),
+                ]),
+            ),
+            (
+                "Energy",
+                col(vec![
+                    per_strategy("pack power (kW)", &craft(&["battery/power_kw"])),
+                    per_strategy("state of charge", &craft(&["battery/soc"])),
+                    per_strategy("pack voltage (V)", &craft(&["battery/voltage_v"])),
+                ]),
+            ),
+        ]))
     }
     fn output_every_ticks(&self) -> u64 {
         self.output_every

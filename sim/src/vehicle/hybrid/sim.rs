@@ -947,8 +947,8 @@ impl Simulation for HybridSim {
         let l = &self.last;
         let f = &l.flows;
         let (e, n) = self.frame.en_from_latlon(self.lat, self.lon);
-        rec.pose("hybrid/aircraft", [e, n, self.alt_m], [0.0, 0.0, 0.0, 1.0]);
-        rec.trail_point("hybrid/path", [e, n, self.alt_m]);
+        rec.pose("world/aircraft", [e, n, self.alt_m], [0.0, 0.0, 0.0, 1.0]);
+        rec.trail_point("world/aircraft_trail", [e, n, self.alt_m]);
         let s = |rec: &mut dyn Recorder, p: &str, v: f64| rec.scalar(p, v);
         s(rec, "hybrid/position/lat_deg", self.lat);
         s(rec, "hybrid/position/lon_deg", self.lon);
@@ -994,7 +994,7 @@ impl Simulation for HybridSim {
         }
         let (e, n) = self.frame.en_from_latlon(self.lat, self.lon);
         rec.static_points(
-            "hybrid/start",
+            "world/start",
             &[[e, n, self.alt_m]],
             std::slice::from_ref(&self.name),
             [255, 200, 0, 255],
@@ -1005,6 +1005,67 @@ impl Simulation for HybridSim {
     }
     fn max_time_s(&self) -> f64 {
         self.max_time_s
+    }
+    fn layout(&self) -> Option<crate::recorder::layout::Layout> {
+        use crate::recorder::layout::{Layout, flight_layout};
+        let p = Layout::plot;
+        Some(flight_layout(vec![
+            (
+                "Flight",
+                Layout::grid(
+                    2,
+                    vec![
+                        p("Altitude MSL (m)", &["hybrid/position/alt_msl_m"]),
+                        p(
+                            "Speeds (m/s)",
+                            &["hybrid/flight/tas_mps", "hybrid/flight/ground_speed_mps"],
+                        ),
+                        p("Distance flown (m)", &["hybrid/flight/distance_m"]),
+                        p("Mass (kg)", &["hybrid/flight/mass_kg"]),
+                    ],
+                ),
+            ),
+            (
+                "Energy",
+                Layout::grid(
+                    2,
+                    vec![
+                        p("Battery power (W)", &["hybrid/battery/power_w"]),
+                        p("State of charge", &["hybrid/battery/soc"]),
+                        p("Bus voltage (V)", &["hybrid/battery/voltage_v"]),
+                        p("Fuel on board (kg)", &["hybrid/fuel/remaining_kg"]),
+                        p("Fuel flow (g/h)", &["hybrid/fuel/flow_g_per_h"]),
+                    ],
+                ),
+            ),
+            (
+                "Powertrain",
+                Layout::grid(
+                    2,
+                    vec![
+                        p(
+                            "Shaft power (W)",
+                            &[
+                                "hybrid/powertrain/shaft_power_w",
+                                "hybrid/powertrain/motor_shaft_power_w",
+                                "hybrid/powertrain/engine_power_w",
+                            ],
+                        ),
+                        p(
+                            "Bus power (W)",
+                            &[
+                                "hybrid/powertrain/generator_bus_power_w",
+                                "hybrid/powertrain/battery_bus_power_w",
+                            ],
+                        ),
+                        p(
+                            "Engine speed (rpm)",
+                            &["hybrid/powertrain/engine_speed_rpm"],
+                        ),
+                    ],
+                ),
+            ),
+        ]))
     }
     fn output_every_ticks(&self) -> u64 {
         self.every

@@ -17,11 +17,13 @@ impl Craft {
             &nalgebra::Rotation3::from_matrix_unchecked(m),
         );
         rec.pose(
-            &format!("{p}/aircraft"),
+            &format!("world/{p}/aircraft"),
             [enu.x, enu.y, enu.z],
             [q.i, q.j, q.k, q.w],
         );
-        rec.trail_point(&format!("{p}/aircraft/path"), [enu.x, enu.y, enu.z]);
+        // spatial entities under `world/` (the ENU view coordinates), the trail a sibling of
+        // the posed entity so the pose is not applied to it a second time
+        rec.trail_point(&format!("world/{p}/aircraft_trail"), [enu.x, enu.y, enu.z]);
         let v_ned = r * self.body.vel_body_mps;
         let (cmd, fcs) = match &self.last_fcs {
             Some(o) => (true, *o),
@@ -71,6 +73,11 @@ impl Craft {
             if k >= CRAFT_SERIES_FCS_FROM && !cmd {
                 break;
             }
+            // the bus voltage, pack current and power come from the first step's drive
+            // solution; before it they are the zeros the craft was built with
+            if (CRAFT_SERIES_BUS_FROM..CRAFT_SERIES_BUS_FROM + 3).contains(&k) && !cmd {
+                continue;
+            }
             rec.scalar(&self.craft_paths[k], *v);
         }
         if let Some(auth) = &self.authority {
@@ -84,7 +91,10 @@ impl Craft {
                 }
             }
         }
-        for i in 0..N_ROTORS {
+        // Rotor, motor and inverter values exist once the craft has stepped: before the first
+        // tick they are the zeros the state was built with, not something the simulation
+        // produced (issue 13: a 0.0 sample at t = 0 on every rotor series).
+        for i in (0..N_ROTORS).filter(|_| cmd) {
             let l = &self.loads[i];
             let d = &self.drive[i];
             let vals = [
@@ -203,3 +213,5 @@ pub const CRAFT_SERIES: [&str; 39] = [
 const CRAFT_SERIES_MARGIN_FROM: usize = 27;
 /// Index in [`CRAFT_SERIES`] from which the FCS command series start.
 const CRAFT_SERIES_FCS_FROM: usize = 18;
+/// Index of `battery/voltage_v`, followed by `current_a` and `power_kw`.
+const CRAFT_SERIES_BUS_FROM: usize = 13;
