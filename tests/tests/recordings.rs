@@ -125,3 +125,35 @@ fn commute_recording_is_lean_named_and_opens_on_its_blueprint() {
         assert!(print.contains(needle), "recording lacks `{needle}`");
     }
 }
+
+/// Every series a vehicle's blueprint plots is one the vehicle records (a misspelt path would
+/// open as an empty plot), and every vehicle class of the reference scenes has a blueprint.
+#[test]
+fn every_plotted_series_is_recorded() {
+    for (scene, set) in [
+        ("kvny_ktoa", "sim.max_time_s=30"),
+        ("quadrotor_30nm_1000m", "sim.max_time_s=30"),
+        ("rooftop_approach_rotor1_fault", "sim.max_time_s=2"),
+        ("egenius_record_2000km", "sim.max_time_s=600"),
+        ("uav_tilt_trirotor_isr", "sim.max_time_s=600"),
+    ] {
+        let loaded =
+            voltwake_cli::cmd_run::load_with_overrides(&scene_path(scene), &[set.to_owned()])
+                .unwrap();
+        let mut sim = voltwake_sim::vehicle::build(&loaded).unwrap();
+        let layout = sim.layout().unwrap_or_else(|| panic!("{scene}: no layout"));
+        let r = voltwake_sim::runner::run(sim.as_mut(), None, None);
+        let plotted = layout.plotted_series();
+        assert!(
+            plotted.len() >= 10,
+            "{scene}: {} series plotted",
+            plotted.len()
+        );
+        for p in plotted {
+            assert!(
+                r.series.get(p).is_some(),
+                "{scene}: the layout plots `{p}`, never recorded"
+            );
+        }
+    }
+}

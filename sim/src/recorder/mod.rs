@@ -121,6 +121,25 @@ pub trait Recorder {
     fn pose(&mut self, _path: &str, _pos_enu_m: [f64; 3], _quat_enu_from_body_xyzw: [f64; 4]) {}
     /// Append a point to a growing trail (the flown path).
     fn trail_point(&mut self, _path: &str, _pos_enu_m: [f64; 3]) {}
+    /// Display geometry at the current time, in the frame of the parent entity's pose: flat
+    /// ellipsoids (rotor discs) given by centre and half sizes, with colours.
+    fn discs(
+        &mut self,
+        _path: &str,
+        _centers: &[[f64; 3]],
+        _half_sizes: &[[f64; 3]],
+        _colors: &[[u8; 4]],
+    ) {
+    }
+    /// Arrows at the current time (thrust vectors), in the frame of the parent entity's pose.
+    fn arrows(
+        &mut self,
+        _path: &str,
+        _origins: &[[f64; 3]],
+        _vectors: &[[f64; 3]],
+        _colors: &[[u8; 4]],
+    ) {
+    }
     /// A discrete event (fault, mode change, limit exceedance) at the current time, with its
     /// level ([`crate::events`]).
     fn event(&mut self, _path: &str, _level: Level, _text: &str) {}
@@ -188,6 +207,14 @@ impl Recorder for MultiRecorder<'_> {
     }
     fn trail_point(&mut self, path: &str, pos: [f64; 3]) {
         self.sinks.iter_mut().for_each(|s| s.trail_point(path, pos));
+    }
+    fn discs(&mut self, path: &str, c: &[[f64; 3]], h: &[[f64; 3]], col: &[[u8; 4]]) {
+        self.sinks.iter_mut().for_each(|s| s.discs(path, c, h, col));
+    }
+    fn arrows(&mut self, path: &str, o: &[[f64; 3]], v: &[[f64; 3]], col: &[[u8; 4]]) {
+        self.sinks
+            .iter_mut()
+            .for_each(|s| s.arrows(path, o, v, col));
     }
     fn event(&mut self, path: &str, level: Level, text: &str) {
         self.sinks

@@ -373,6 +373,10 @@ fn temp_beside(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.partial-{}", std::process::id()))
 }
 
+fn rgba_color(c: [u8; 4]) -> rerun::Color {
+    rerun::Color::from_unmultiplied_rgba(c[0], c[1], c[2], c[3])
+}
+
 fn f32x3(p: [f64; 3]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, p[2] as f32]
 }
@@ -463,6 +467,31 @@ impl Recorder for RerunRecorder {
                 self.check_budget();
             }
         }
+    }
+    fn discs(&mut self, path: &str, c: &[[f64; 3]], h: &[[f64; 3]], col: &[[u8; 4]]) {
+        self.bytes_logged = self.bytes_logged.saturating_add(28 * c.len() as u64);
+        let rgba = col.iter().map(|c| rgba_color(*c));
+        let r = self.rec.log(
+            path,
+            &rerun::Ellipsoids3D::from_centers_and_half_sizes(
+                c.iter().map(|p| f32x3(*p)),
+                h.iter().map(|p| f32x3(*p)),
+            )
+            .with_colors(rgba)
+            .with_fill_mode(rerun::FillMode::Solid),
+        );
+        self.note(r);
+    }
+    fn arrows(&mut self, path: &str, o: &[[f64; 3]], v: &[[f64; 3]], col: &[[u8; 4]]) {
+        self.bytes_logged = self.bytes_logged.saturating_add(28 * o.len() as u64);
+        let rgba = col.iter().map(|c| rgba_color(*c));
+        let r = self.rec.log(
+            path,
+            &rerun::Arrows3D::from_vectors(v.iter().map(|p| f32x3(*p)))
+                .with_origins(o.iter().map(|p| f32x3(*p)))
+                .with_colors(rgba),
+        );
+        self.note(r);
     }
     fn event(&mut self, path: &str, level: crate::events::Level, text: &str) {
         let level = match level {

@@ -135,7 +135,63 @@ impl Craft {
                 rec.scalar(&self.paths[i][k], *v);
             }
         }
-        let _ = af;
+        if cmd && rec.wants_geometry() {
+            self.record_rotor_glyphs(rec, af);
+        }
+    }
+
+    /// The nine rotors where they are on the aircraft (children of its pose, body axes): a disc
+    /// of the rotor's radius at each hub, coloured by how hard its motor works (torque over its
+    /// present ceiling: blue idle → red at the limit, so a faulted rotor and the one that
+    /// saturates stand out), and a thrust arrow (1 m per kN).
+    fn record_rotor_glyphs(&self, rec: &mut dyn Recorder, af: &LiftCruiseAirframe) {
+        const THICKNESS_M: f64 = 0.03;
+        const M_PER_N: f64 = 1e-3;
+        let mut centers = Vec::with_capacity(N_ROTORS);
+        let mut halves = Vec::with_capacity(N_ROTORS);
+        let mut colors = Vec::with_capacity(N_ROTORS);
+        let mut thrust = Vec::with_capacity(N_ROTORS);
+        for (i, inst) in af.installs.iter().enumerate().take(N_ROTORS) {
+            let radius_m = match inst.kind {
+                crate::airframe::lift_cruise::RotorKind::Lift => af.asset.lift_rotor.radius_m,
+                _ => af.asset.pusher.radius_m,
+            };
+            let axis = inst.frame.axis_body;
+            // a flat disc across the thrust axis (lift rotors: about body z; the pusher: x)
+            let half = if axis.z.abs() >= axis.x.abs() {
+                [radius_m, radius_m, THICKNESS_M]
+            } else {
+                [THICKNESS_M, radius_m, radius_m]
+            };
+            let d = &self.drive[i];
+            let limit = self.drives[i].torque_limit_nm();
+            let load = if limit > 0.0 {
+                (d.motor_torque_nm / limit).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let mut c = crate::airwake::heat_rgba(load as f32);
+            c[3] = 230;
+            let p = inst.pos_body_m;
+            centers.push([p.x, p.y, p.z]);
+            halves.push(half);
+            colors.push(c);
+            let t = axis * self.loads[i].thrust_n * M_PER_N;
+            thrust.push([t.x, t.y, t.z]);
+        }
+        let p = &self.prefix;
+        rec.discs(
+            &format!("world/{p}/aircraft/rotors"),
+            &centers,
+            &halves,
+            &colors,
+        );
+        rec.arrows(
+            &format!("world/{p}/aircraft/thrust"),
+            &centers,
+            &thrust,
+            &colors,
+        );
     }
 }
 
