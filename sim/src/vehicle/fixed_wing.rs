@@ -798,9 +798,21 @@ impl Simulation for FixedWingSim {
         if !self.buildings.is_empty() {
             rec.static_boxes("world/buildings", &self.buildings);
         }
-        // A simple aircraft glyph in body axes (x forward, y right, z down), scaled ×20 to be
-        // visible over a 50 km map.
-        let s = 20.0f32;
+        // A simple aircraft glyph in body axes (x forward, y right, z down), scaled up on
+        // purpose with the scene: about 1/50 of the planned route's extent (≈ 1 km long over
+        // the 50 km commute), at least ×20, labelled.
+        let polyline = self.plan.planned_polyline_enu();
+        let extent_m = polyline
+            .iter()
+            .map(|p| p[0].abs().max(p[1].abs()))
+            .fold(0.0f64, f64::max);
+        let s = ((extent_m / 500.0) as f32).max(20.0);
+        rec.static_points(
+            "world/aircraft/label",
+            &[[0.0, 0.0, -3.0 * f64::from(s)]],
+            &["aircraft".to_owned()],
+            [255, 170, 0, 255],
+        );
         let glyph = crate::recorder::Mesh {
             positions_enu_m: vec![
                 [4.0 * s, 0.0, 0.0],
@@ -809,7 +821,12 @@ impl Simulation for FixedWingSim {
                 [-3.0 * s, 0.0, -1.5 * s],
             ],
             triangles: vec![[0, 1, 2], [0, 2, 3], [0, 3, 1]],
-            colors_rgba: vec![[250, 250, 250, 255]; 4],
+            colors_rgba: vec![
+                [255, 170, 0, 255],
+                [250, 250, 250, 255],
+                [250, 250, 250, 255],
+                [255, 170, 0, 255],
+            ],
         };
         rec.static_mesh("world/aircraft/glyph", &glyph);
     }
