@@ -11,6 +11,7 @@ pub mod memory;
 pub mod rerun_blueprint;
 #[cfg(feature = "rerun")]
 pub mod rerun_rec;
+pub mod series_style;
 
 pub use csv_rec::CsvRecorder;
 pub use memory::MemoryRecorder;
