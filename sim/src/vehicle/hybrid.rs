@@ -16,6 +16,7 @@
 pub mod asset;
 mod battery_link;
 pub mod flight;
+mod layout;
 mod sim;
 
 pub use asset::HybridAircraftAsset;
